@@ -1,0 +1,700 @@
+"""Case files: read and validate a TOML case (DESIGN.md section 5) into frozen records.
+
+    load_case(source)            a path to a TOML file, or the name of a bundled case
+    parse_case(data, source)     validate an already parsed dict
+    bundled_cases()              [(name, one-line description), ...] of the bundled cases
+
+Every mistake raises :class:`CaseError` (a ``ValueError``) with one message that names the
+table and key, the offending value and what is allowed, e.g.
+``[material] nu = 0.7: must satisfy -1 < nu < 0.5``. Unknown tables and keys are errors;
+nothing is silently ignored or clipped. Units are SI. Vectors are tuples of floats.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import numbers
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Optional, Union
+
+import numpy as np
+
+__all__ = [
+    "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
+    "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output",
+    "EDGES", "BOUNDARY_TYPES", "JOINTS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
+    "DEFAULT_GRAVITY", "load_case", "parse_case", "bundled_cases",
+]
+
+Vec2 = tuple[float, float]
+Vec3 = tuple[float, float, float]
+
+EDGES = ("p1=0", "p1=a", "p2=0", "p2=b")
+BOUNDARY_TYPES = ("clamped", "simply-supported")
+JOINTS = ("fixed", "spherical", "revolute")
+DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
+DAMPING_PARAMS = {"none": (), "mass-proportional": ("alpha",),
+                  "quadratic": ("alpha1", "alpha2"), "quadratic-mass": ("beta1", "beta2")}
+METHODS = ("generalized-alpha", "hht-alpha")
+NEWTON = ("full", "modified")
+MODES_ABOUT = ("undeformed", "static")
+DEFAULT_GRAVITY: Vec3 = (0.0, 0.0, -9.81)
+
+
+class CaseError(ValueError):
+    """A mistake in a case; the message names the table, the key and what is allowed."""
+
+
+# ----------------------------------------------------------------------------- records
+
+@dataclass(frozen=True)
+class Plate:
+    length: float      # a, along p1 (m)
+    width: float       # b, along p2 (m)
+    thickness: float   # h (m)
+
+
+@dataclass(frozen=True)
+class Material:
+    """Orthotropic constants; an isotropic material has E11 = E22 = E, G12 = E/(2(1+nu))."""
+    density: float
+    E11: float
+    E22: float
+    G12: float
+    nu12: float
+    isotropic: bool
+
+    @property
+    def nu21(self) -> float:
+        return self.nu12 * self.E22 / self.E11
+
+
+@dataclass(frozen=True)
+class Mesh:
+    n1: int = 6
+    n2: int = 2
+
+
+@dataclass(frozen=True)
+class Boundary:
+    edge: str   # one of EDGES
+    type: str   # one of BOUNDARY_TYPES
+
+
+@dataclass(frozen=True)
+class EdgeLoad:
+    """Dead line load along an edge (N/m)."""
+    edge: str
+    force_per_length: Vec3
+
+    @property
+    def kind(self) -> str:
+        return "edge"
+
+
+@dataclass(frozen=True)
+class PointLoad:
+    """Dead point force (N) at material point (p1, p2)."""
+    point: Vec2
+    force: Vec3
+
+    @property
+    def kind(self) -> str:
+        return "point"
+
+
+@dataclass(frozen=True)
+class PressureLoad:
+    """Dead surface pressure (N/m²) acting along −z."""
+    pressure: float
+
+    @property
+    def kind(self) -> str:
+        return "pressure"
+
+
+@dataclass(frozen=True)
+class Body:
+    mass: float
+    com_offset: Vec3      # from the attachment point, in the plate's local frame
+    inertia: Vec3         # principal moments about the centre of mass
+    attach: Vec2          # (p1, p2)
+    joint: str = "fixed"  # one of JOINTS
+    axis: Optional[Vec3] = None  # unit vector, revolute joints only (default (0, 1, 0))
+
+
+@dataclass(frozen=True)
+class Damping:
+    model: str = "none"   # one of DAMPING_MODELS; parameters of other models stay 0
+    alpha: float = 0.0
+    alpha1: float = 0.0
+    alpha2: float = 0.0
+    beta1: float = 0.0
+    beta2: float = 0.0
+
+
+@dataclass(frozen=True)
+class Solver:
+    method: str = "generalized-alpha"
+    dt: float = 1e-3
+    t_end: float = 1.0
+    rho_inf: float = 0.8
+    load_steps: int = 10
+    newton: str = "full"
+    tol: float = 1e-8      # relative residual
+    max_iter: int = 30
+    gauss: int = 5
+
+
+@dataclass(frozen=True)
+class Modes:
+    count: int = 6
+    about: str = "undeformed"
+
+
+@dataclass(frozen=True)
+class Output:
+    points: tuple[Vec2, ...]
+    vtk_every: int = 10    # 0 = no VTK
+    plot: bool = True
+    every: int = 1         # record points.csv every `every` steps
+
+
+@dataclass(frozen=True)
+class Case:
+    plate: Plate
+    material: Material
+    mesh: Mesh
+    boundaries: tuple[Boundary, ...]
+    gravity: Vec3
+    loads: tuple[Union[EdgeLoad, PointLoad, PressureLoad], ...]
+    bodies: tuple[Body, ...]
+    damping: Damping
+    solver: Solver
+    modes: Modes
+    output: Output
+    source: str = "<dict>"
+    title: Optional[str] = None   # the `title` key, else the file's first comment line
+
+
+# ----------------------------------------------------------------------------- helpers
+
+_TABLES = ("plate", "material", "mesh", "boundary", "gravity", "load", "body", "damping",
+           "solver", "modes", "output")
+_ARRAYS = ("boundary", "load", "body")   # arrays of tables: [[name]]
+
+
+def _label(name: str) -> str:
+    return f"[[{name}]]" if name in _ARRAYS else f"[{name}]"
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, Mapping):
+        return "a table"
+    text = repr(value) if not isinstance(value, tuple) else repr(list(value))
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _suggest(word: str, options) -> str:
+    close = difflib.get_close_matches(str(word), list(options), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _fail(where: str, key: str, value: Any, message: str):
+    prefix = f"{where} {key}" if where else key
+    raise CaseError(f"{prefix} = {_show(value)}: {message}")
+
+
+def _is_real(v: Any) -> bool:
+    """A finite int or float (numpy scalars too); bools are not numbers here."""
+    return (isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+            and math.isfinite(float(v)))
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+
+
+def _is_list(v: Any) -> bool:
+    return isinstance(v, (list, tuple)) or (isinstance(v, np.ndarray) and v.ndim == 1)
+
+
+class _Table:
+    """One table of the case: checks its keys and hands out validated values."""
+
+    def __init__(self, where: str, data: Any, allowed):
+        if not isinstance(data, Mapping):
+            raise CaseError(f"{where} must be a table of keys, got {_show(data)}")
+        self.where, self.data, self.allowed = where, data, tuple(allowed)
+        for key in data:
+            if key not in self.allowed:
+                raise CaseError(
+                    f"{where} unknown key {key!r}{_suggest(key, self.allowed)}; "
+                    f"allowed keys: {', '.join(self.allowed) or '(none)'}")
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def require(self, key: str, what: str):
+        if key not in self.data:
+            raise CaseError(f"{self.where} missing required key {key!r} ({what})")
+        return self.data[key]
+
+    def fail(self, key: str, message: str):
+        _fail(self.where, key, self.data[key], message)
+
+    # --- typed getters; `default` is used only when the key is absent
+    def number(self, key: str, *, default=None, lo=None, lo_open=False, hi=None,
+               hi_open=False, what=None) -> float:
+        what = what or _range_text(lo, lo_open, hi, hi_open)
+        if key not in self.data:
+            return float(default) if default is not None else self.require(key, what)
+        v = self.data[key]
+        if not _is_real(v):
+            self.fail(key, f"expected {what}")
+        x = float(v)
+        if lo is not None and (x < lo or (lo_open and x == lo)) or \
+           hi is not None and (x > hi or (hi_open and x == hi)):
+            self.fail(key, f"expected {what}")
+        return x
+
+    def positive(self, key: str, *, default=None) -> float:
+        return self.number(key, default=default, lo=0.0, lo_open=True)
+
+    def nonneg(self, key: str, *, default=None) -> float:
+        return self.number(key, default=default, lo=0.0)
+
+    def integer(self, key: str, *, default=None, lo=1, hi=None) -> int:
+        what = (f"an integer from {lo} to {hi}" if hi is not None else f"an integer ≥ {lo}")
+        if key not in self.data:
+            return int(default) if default is not None else self.require(key, what)
+        v = self.data[key]
+        if not _is_int(v) or v < lo or (hi is not None and v > hi):
+            self.fail(key, f"expected {what}")
+        return int(v)
+
+    def choice(self, key: str, options, *, default=None) -> str:
+        allowed = ", ".join(repr(o) for o in options)
+        if key not in self.data:
+            return default if default is not None else self.require(key, f"one of {allowed}")
+        v = self.data[key]
+        if not isinstance(v, str) or v not in options:
+            hint = _suggest(v, options) if isinstance(v, str) else ""
+            self.fail(key, f"expected one of {allowed}{hint}")
+        return v
+
+    def boolean(self, key: str, *, default: bool) -> bool:
+        if key not in self.data:
+            return default
+        v = self.data[key]
+        if not isinstance(v, bool):
+            self.fail(key, "expected true or false")
+        return v
+
+    def vector(self, key: str, n: int = 3, *, default=None, names="[x, y, z]") -> tuple:
+        what = f"a list of {n} numbers {names}"
+        if key not in self.data:
+            return tuple(default) if default is not None else self.require(key, what)
+        return _vector(self.where, key, self.data[key], n, what)
+
+    def point(self, key: str, plate: Plate) -> Vec2:
+        value = self.require(key, "[p1, p2] inside the plate")
+        return _plate_point(self.where, key, value, plate)
+
+
+def _range_text(lo, lo_open, hi, hi_open) -> str:
+    if lo == 0.0 and lo_open and hi is None:
+        return "a positive number"
+    if lo is not None and hi is None:
+        return f"a number {'>' if lo_open else '≥'} {lo:g}"
+    if lo is not None and hi is not None:
+        return f"a number in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+    return "a number"
+
+
+def _vector(where, key, value, n, what) -> tuple:
+    if not _is_list(value) or len(value) != n \
+            or not all(_is_real(x) for x in value):
+        _fail(where, key, value, f"expected {what}")
+    return tuple(float(x) for x in value)
+
+
+def _plate_point(where, key, value, plate: Plate) -> Vec2:
+    p = _vector(where, key, value, 2, "[p1, p2], a list of 2 numbers")
+    if not (0.0 <= p[0] <= plate.length and 0.0 <= p[1] <= plate.width):
+        _fail(where, key, value,
+              f"point ({p[0]:g}, {p[1]:g}) is outside the plate; need "
+              f"0 ≤ p1 ≤ {plate.length:g} and 0 ≤ p2 ≤ {plate.width:g} "
+              f"(plate length × width = {plate.length:g} × {plate.width:g} m)")
+    return p
+
+
+def _array(data: Mapping, name: str) -> list:
+    """Entries of an array of tables [[name]] (empty when absent)."""
+    if name not in data:
+        return []
+    value = data[name]
+    if isinstance(value, Mapping):
+        raise CaseError(f"[{name}] must be an array of tables: write [[{name}]] "
+                        f"(one per entry), not [{name}]")
+    if not isinstance(value, (list, tuple)):
+        raise CaseError(f"{name} = {_show(value)}: expected an array of tables [[{name}]]")
+    return list(value)
+
+
+def _single(data: Mapping, name: str):
+    value = data.get(name)
+    if isinstance(value, (list, tuple)):
+        raise CaseError(f"[[{name}]] must be a single table: write [{name}], not [[{name}]]")
+    return value
+
+
+# ----------------------------------------------------------------------------- tables
+
+def _plate(data) -> Plate:
+    if data is None:
+        raise CaseError("missing table [plate] (keys: length, width, thickness)")
+    t = _Table("[plate]", data, ("length", "width", "thickness"))
+    return Plate(t.positive("length"), t.positive("width"), t.positive("thickness"))
+
+
+_ISO = ("E", "nu")
+_ORTHO = ("E11", "E22", "G12", "nu12")
+
+
+def _material(data) -> Material:
+    if data is None:
+        raise CaseError("missing table [material] (density with E, nu or E11, E22, G12, nu12)")
+    t = _Table("[material]", data, ("density",) + _ISO + _ORTHO)
+    density = t.positive("density")
+    iso = [k for k in _ISO if t.has(k)]
+    ortho = [k for k in _ORTHO if t.has(k)]
+    if iso and ortho:
+        raise CaseError(
+            f"[material] mixes isotropic keys ({', '.join(iso)}) with orthotropic keys "
+            f"({', '.join(ortho)}): give either E, nu (isotropic) or E11, E22, G12, nu12 "
+            f"(orthotropic), not both")
+    if not ortho:
+        for k in _ISO:
+            t.require(k, "an isotropic material needs E and nu; an orthotropic one "
+                         "E11, E22, G12, nu12")
+        E = t.positive("E")
+        nu = t.data["nu"]
+        if not _is_real(nu):
+            t.fail("nu", "expected a number with -1 < nu < 0.5")
+        nu = float(nu)
+        if not -1.0 < nu < 0.5:
+            t.fail("nu", "must satisfy -1 < nu < 0.5")
+        return Material(density, E, E, E / (2.0 * (1.0 + nu)), nu, True)
+    for k in _ORTHO:
+        t.require(k, "an orthotropic material needs E11, E22, G12, nu12")
+    E11, E22, G12 = t.positive("E11"), t.positive("E22"), t.positive("G12")
+    nu12 = t.number("nu12", what="a number")
+    if not 1.0 - nu12 * nu12 * E22 / E11 > 0.0:
+        t.fail("nu12", f"must satisfy 1 - nu12² E22/E11 > 0, i.e. |nu12| < "
+                       f"sqrt(E11/E22) = {math.sqrt(E11 / E22):.6g} "
+                       f"(nu12·nu21 = {nu12 * nu12 * E22 / E11:.6g})")
+    return Material(density, E11, E22, G12, nu12, False)
+
+
+def _mesh(data) -> Mesh:
+    if data is None:
+        return Mesh()
+    t = _Table("[mesh]", data, ("n1", "n2"))
+    return Mesh(t.integer("n1"), t.integer("n2"))
+
+
+def _boundaries(entries) -> tuple[Boundary, ...]:
+    out, seen = [], {}
+    for i, entry in enumerate(entries, 1):
+        t = _Table(f"[[boundary]] #{i}", entry, ("edge", "type"))
+        edge = t.choice("edge", EDGES)
+        kind = t.choice("type", BOUNDARY_TYPES)
+        if edge in seen:
+            t.fail("edge", f"edge {edge!r} already has a boundary condition in "
+                           f"[[boundary]] #{seen[edge]}; give each edge at most once")
+        seen[edge] = i
+        out.append(Boundary(edge, kind))
+    return tuple(out)
+
+
+def _gravity(data) -> Vec3:
+    if data is None:
+        return DEFAULT_GRAVITY
+    t = _Table("[gravity]", data, ("g",))
+    return t.vector("g", names="[gx, gy, gz] (m/s²)")
+
+
+_LOAD_KINDS = (("an edge line load", ("edge", "force_per_length")),
+               ("a point force", ("point", "force")),
+               ("a surface pressure", ("pressure",)))
+_LOAD_ALLOWED = "edge + force_per_length, point + force, or pressure"
+
+
+def _loads(entries, plate: Plate) -> tuple:
+    out = []
+    for i, entry in enumerate(entries, 1):
+        where = f"[[load]] #{i}"
+        t = _Table(where, entry, ("edge", "force_per_length", "point", "force", "pressure"))
+        kinds = [(name, keys) for name, keys in _LOAD_KINDS if any(t.has(k) for k in keys)]
+        if not kinds:
+            raise CaseError(f"{where} is empty; each [[load]] is exactly one of: {_LOAD_ALLOWED}")
+        if len(kinds) > 1:
+            parts = " and ".join(f"{n} ({', '.join(k for k in keys if t.has(k))})"
+                                 for n, keys in kinds)
+            raise CaseError(f"{where} mixes {parts}; each [[load]] is exactly one of: "
+                            f"{_LOAD_ALLOWED}")
+        name, keys = kinds[0]
+        for k in keys:
+            t.require(k, f"{name} needs {' and '.join(keys)}")
+        if "edge" in keys:
+            out.append(EdgeLoad(t.choice("edge", EDGES),
+                                t.vector("force_per_length", names="[fx, fy, fz] (N/m)")))
+        elif "point" in keys:
+            out.append(PointLoad(t.point("point", plate),
+                                 t.vector("force", names="[fx, fy, fz] (N)")))
+        else:
+            out.append(PressureLoad(t.number("pressure", what="a number (N/m², along −z)")))
+    return tuple(out)
+
+
+def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
+    out = []
+    for i, entry in enumerate(entries, 1):
+        t = _Table(f"[[body]] #{i}", entry,
+                   ("mass", "com_offset", "inertia", "attach", "joint", "axis"))
+        mass = t.positive("mass")
+        com = t.vector("com_offset", default=(0.0, 0.0, 0.0), names="[x, y, z] (m)")
+        inertia = t.vector("inertia", names="[I1, I2, I3] of positive numbers (kg·m²)")
+        if min(inertia) <= 0.0:
+            t.fail("inertia", "expected 3 positive principal moments [I1, I2, I3] (kg·m²)")
+        if any(2.0 * I > sum(inertia) * (1.0 + 1e-12) for I in inertia):
+            t.fail("inertia", "principal moments must satisfy the triangle inequality "
+                              "(each at most the sum of the other two)")
+        attach = t.point("attach", plate)
+        joint = t.choice("joint", JOINTS, default="fixed")
+        axis = None
+        if joint == "revolute":
+            axis = t.vector("axis", default=(0.0, 1.0, 0.0), names="[x, y, z], non-zero")
+            norm = math.sqrt(sum(x * x for x in axis))
+            if norm == 0.0:
+                t.fail("axis", "expected a non-zero vector [x, y, z]")
+            axis = tuple(x / norm for x in axis)
+        elif t.has("axis"):
+            t.fail("axis", f"axis is only used with joint = 'revolute' (joint is {joint!r})")
+        out.append(Body(mass, com, inertia, attach, joint, axis))
+    return tuple(out)
+
+
+def _damping(data) -> Damping:
+    if data is None:
+        return Damping()
+    allowed = ("model",) + tuple(k for m in DAMPING_MODELS for k in DAMPING_PARAMS[m])
+    t = _Table("[damping]", data, allowed)
+    model = t.choice("model", DAMPING_MODELS, default="none")
+    mine = DAMPING_PARAMS[model]
+    for key in data:
+        if key != "model" and key not in mine:
+            owner = next(m for m in DAMPING_MODELS if key in DAMPING_PARAMS[m])
+            takes = (f"takes {', '.join(mine)}" if mine else "takes no parameters")
+            t.fail(key, f"{key} belongs to model {owner!r}, but model = {model!r} "
+                        f"(which {takes})")
+    values = {}
+    for key in mine:
+        t.require(key, f"model {model!r} needs {', '.join(mine)}")
+        values[key] = t.nonneg(key)
+    return Damping(model, **values)
+
+
+def _solver(data) -> Solver:
+    if data is None:
+        return Solver()
+    d = Solver()
+    t = _Table("[solver]", data, ("method", "dt", "t_end", "rho_inf", "load_steps", "newton",
+                                  "tol", "max_iter", "gauss"))
+    method = t.choice("method", METHODS, default=d.method)
+    dt = t.positive("dt", default=d.dt)
+    t_end = t.positive("t_end", default=d.t_end)
+    if t_end < dt:
+        if t.has("t_end"):
+            t.fail("t_end", f"must be ≥ dt = {dt:g}")
+        _fail("[solver]", "dt", dt, f"must be ≤ t_end = {t_end:g} (the default)")
+    rho_inf = t.number("rho_inf", default=d.rho_inf, lo=0.0, hi=1.0)
+    if method == "hht-alpha" and rho_inf < 0.5:
+        t.fail("rho_inf", "hht-alpha needs 0.5 ≤ rho_inf ≤ 1 (alpha in [-1/3, 0]); "
+                          "use method = 'generalized-alpha' for rho_inf < 0.5")
+    return Solver(method, dt, t_end, rho_inf,
+                  t.integer("load_steps", default=d.load_steps),
+                  t.choice("newton", NEWTON, default=d.newton),
+                  t.positive("tol", default=d.tol),
+                  t.integer("max_iter", default=d.max_iter),
+                  t.integer("gauss", default=d.gauss, lo=2, hi=10))
+
+
+def _modes(data) -> Modes:
+    if data is None:
+        return Modes()
+    t = _Table("[modes]", data, ("count", "about"))
+    d = Modes()
+    return Modes(t.integer("count", default=d.count),
+                 t.choice("about", MODES_ABOUT, default=d.about))
+
+
+def _output(data, plate: Plate) -> Output:
+    default_points = ((plate.length, plate.width / 2.0),)
+    if data is None:
+        return Output(default_points)
+    t = _Table("[output]", data, ("points", "vtk_every", "plot", "every"))
+    points = default_points
+    if t.has("points"):
+        raw = t.data["points"]
+        if not _is_list(raw):
+            t.fail("points", "expected a list of points [[p1, p2], ...]")
+        points = tuple(_plate_point("[output]", f"points #{j}", p, plate)
+                       for j, p in enumerate(raw, 1))
+    return Output(points,
+                  t.integer("vtk_every", default=10, lo=0),
+                  t.boolean("plot", default=True),
+                  t.integer("every", default=1))
+
+
+# ----------------------------------------------------------------------------- API
+
+def parse_case(data: Mapping, source: str = "<dict>", *, title: Optional[str] = None) -> Case:
+    """Validate a parsed case dict (as from ``tomllib``) and return a :class:`Case`.
+
+    ``title`` is the fallback title when the dict has no ``title`` key (``load_case``
+    passes the file's first comment line). Raises :class:`CaseError` on any mistake;
+    when ``source`` is a file its name prefixes the message.
+    """
+    try:
+        return _parse(data, str(source), title)
+    except CaseError as err:
+        if str(source) != "<dict>":
+            raise CaseError(f"{source}: {err}") from None
+        raise
+
+
+def _parse(data, source: str, fallback_title) -> Case:
+    if not isinstance(data, Mapping):
+        raise CaseError(f"a case must be a table of tables, got {_show(data)}")
+    allowed = ("title",) + _TABLES
+    for key, value in data.items():
+        if key not in allowed:
+            if isinstance(value, Mapping):
+                what = f"table [{key}]"
+            elif isinstance(value, list) and value and isinstance(value[0], Mapping):
+                what = f"table [[{key}]]"
+            else:
+                what = f"top-level key {key!r}"
+            close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+            hint = "" if not close else (
+                " (did you mean title?)" if close[0] == "title"
+                else f" (did you mean {_label(close[0])}?)")
+            raise CaseError(
+                f"unknown {what}{hint}; allowed tables: "
+                f"{', '.join(_label(n) for n in _TABLES)}, and the top-level key title")
+    title = data.get("title", fallback_title)
+    if "title" in data and not isinstance(data["title"], str):
+        _fail("", "title", data["title"], "expected a string")
+    plate = _plate(_single(data, "plate"))
+    return Case(
+        plate=plate,
+        material=_material(_single(data, "material")),
+        mesh=_mesh(_single(data, "mesh")),
+        boundaries=_boundaries(_array(data, "boundary")),
+        gravity=_gravity(_single(data, "gravity")),
+        loads=_loads(_array(data, "load"), plate),
+        bodies=_bodies(_array(data, "body"), plate),
+        damping=_damping(_single(data, "damping")),
+        solver=_solver(_single(data, "solver")),
+        modes=_modes(_single(data, "modes")),
+        output=_output(_single(data, "output"), plate),
+        source=source,
+        title=title,
+    )
+
+
+def _cases_dir():
+    """The bundled cases folder: package data `ancf.cases`, else the repo's cases/."""
+    try:
+        from importlib.resources import files
+        folder = files("ancf.cases")
+        if folder.is_dir():
+            return folder
+    except (ImportError, TypeError, ValueError, OSError):
+        pass
+    return Path(__file__).resolve().parent.parent / "cases"
+
+
+def _bundled_files() -> dict:
+    folder = _cases_dir()
+    try:
+        entries = list(folder.iterdir())
+    except OSError:
+        return {}
+    return {e.name[:-5]: e for e in sorted(entries, key=lambda e: e.name)
+            if e.name.endswith(".toml") and e.is_file()}
+
+
+def _first_comment(text: str) -> Optional[str]:
+    for line in text.splitlines():
+        line = line.strip()
+        if line.startswith("#"):
+            desc = line.lstrip("#").strip()
+            if desc:
+                return desc
+        elif line:
+            return None
+    return None
+
+
+def _read(text: str, source: str) -> Case:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError(f"{source}: not valid TOML: {err}") from None
+    return parse_case(data, source, title=_first_comment(text))
+
+
+def load_case(source: Union[str, os.PathLike]) -> Case:
+    """Read and validate a case: a path to a TOML file or the name of a bundled case."""
+    path = Path(source)
+    if path.is_file():
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as err:
+            raise CaseError(f"{source}: cannot read the case file: {err}") from None
+        return _read(text, str(source))
+    if path.is_dir():
+        raise CaseError(f"{source}: is a directory, expected a TOML case file "
+                        f"or a bundled case name")
+    name = str(source)
+    bundled = _bundled_files()
+    key = name[:-5] if name.endswith(".toml") else name
+    if os.sep not in name and "/" not in name and key in bundled:
+        return _read(bundled[key].read_text(encoding="utf-8"), str(bundled[key]))
+    names = ", ".join(bundled) or "(none)"
+    raise CaseError(f"case {name!r} is neither a file nor a bundled case"
+                    f"{_suggest(key, bundled)}; bundled cases: {names}")
+
+
+def bundled_cases() -> list[tuple[str, str]]:
+    """[(name, description)] of the bundled cases, sorted by name; the description is the
+    file's first comment line, else its `title` key, else ''."""
+    out = []
+    for name, entry in _bundled_files().items():
+        text = entry.read_text(encoding="utf-8")
+        desc = _first_comment(text)
+        if desc is None:
+            try:
+                t = tomllib.loads(text).get("title")
+            except tomllib.TOMLDecodeError:
+                t = None
+            desc = t if isinstance(t, str) else ""
+        out.append((name, desc))
+    return out

@@ -1,0 +1,16 @@
+"""Builds the committed generated/*.pyx; metadata lives in pyproject.toml.
+
+ANCF_CFLAGS overrides the optimisation flags (default: -O3 -march=native, OpenMP on).
+"""
+import os
+import shlex
+
+from Cython.Build import cythonize
+from setuptools import Extension, setup
+
+cflags = shlex.split(os.environ.get("ANCF_CFLAGS", "-O3 -march=native")) + ["-fopenmp"]
+extensions = [
+    Extension("ancf.generated.plate_kernels", ["generated/plate_kernels.pyx"],
+              extra_compile_args=cflags, extra_link_args=["-fopenmp"]),
+]
+setup(ext_modules=cythonize(extensions, compiler_directives={"language_level": 3}, quiet=True))
