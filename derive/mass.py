@@ -35,6 +35,10 @@ def plate_load(a, b):
 def plate_mass_by_integration(a, b, mu):
     """The same matrix by direct double integration of the products (for tests)."""
     p1, p2 = sp.symbols("p1 p2")
-    S = plate_functions(p1, p2, a, b)
-    return mu * sp.Matrix(16, 16, lambda k, m: sp.integrate(
-        sp.expand(S[k] * S[m]), (p1, 0, a), (p2, 0, b)))
+    S = [sp.Poly(s, p1, p2) for s in plate_functions(p1, p2, a, b)]
+
+    def integral(k, m):
+        antiderivative = (S[k] * S[m]).integrate(p1).integrate(p2).as_expr()
+        return antiderivative.subs({p1: a, p2: b})  # it vanishes on p1 = 0 and on p2 = 0
+
+    return mu * sp.Matrix(16, 16, integral)

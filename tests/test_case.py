@@ -9,14 +9,7 @@ from pathlib import Path
 
 import pytest
 
-try:
-    import ancf.case as case
-except ImportError:  # package not installed: load runtime/case.py by path
-    _path = Path(__file__).resolve().parent.parent / "runtime" / "case.py"
-    _spec = importlib.util.spec_from_file_location("ancf_case_under_test", _path)
-    case = importlib.util.module_from_spec(_spec)
-    sys.modules[_spec.name] = case
-    _spec.loader.exec_module(case)
+import ancf.case as case
 
 CaseError = case.CaseError
 

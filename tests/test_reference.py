@@ -1,18 +1,9 @@
 """Tests of the independent NumPy plate element (runtime/reference.py)."""
 
-import importlib.util
-import pathlib
-
 import numpy as np
 import pytest
 
-try:
-    from ancf import reference as ref
-except ImportError:  # package not installed: load the module by its path
-    _path = pathlib.Path(__file__).resolve().parents[1] / "runtime" / "reference.py"
-    _spec = importlib.util.spec_from_file_location("ancf_reference", _path)
-    ref = importlib.util.module_from_spec(_spec)
-    _spec.loader.exec_module(ref)
+from ancf import reference as ref
 
 NORMALIZATIONS = ["cubed", "unit"]
 
@@ -131,7 +122,7 @@ def test_element_force_and_tangent_vs_finite_differences(normalization):
 
     # the transverse (bending) block is tiny next to the membrane one: check it on its own
     z = np.arange(2, 48, 3)
-    assert _rel_max(K[0][np.ix_(z, z)], K_fd.T[np.ix_(z, z)]) < 1e-5
+    assert _rel_max(K[0][np.ix_(z, z)], K_fd.T[np.ix_(z, z)]) < 1e-6
 
 
 def test_element_is_vectorised_consistently():

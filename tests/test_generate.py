@@ -1,0 +1,99 @@
+"""Freshness of generated/, operation counts, and regeneration with another formulation."""
+import importlib.util
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ancf import generate as gen
+from ancf.generated import plate_kernels
+
+ROOT = Path(__file__).resolve().parents[1]
+# Operation counts after CSE (DESIGN.md section 3): a regression in the derivation or the
+# CSE makes a kernel dearer and fails here. Lower counts are welcome: update the budget.
+BUDGET = {"energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259,
+          "strain_curvature": 63, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13}
+
+
+def checkout(tmp_path):
+    """A copy of what generation reads and writes, outside the repository."""
+    for name in ("derive", "templates", "generated"):
+        shutil.copytree(ROOT / name, tmp_path / name,
+                        ignore=shutil.ignore_patterns("*.so", "*.c", "__pycache__"))
+    return tmp_path
+
+
+def test_regeneration_reproduces_generated_byte_for_byte(tmp_path):
+    root = checkout(tmp_path)
+    for f in (root / "generated").iterdir():
+        f.unlink()
+    (root / "generated" / gen.OPTIONS_FILE).write_text((ROOT / "generated" / gen.OPTIONS_FILE).read_text())
+    assert gen.generate(root, rebuild=False, log=lambda s: None) == 0
+    for name in gen.TEMPLATES.keys() | {gen.OPTIONS_FILE}:
+        assert (root / "generated" / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
+
+
+def test_check_reports_a_stale_file_with_a_diff(tmp_path):
+    root = checkout(tmp_path)
+    template = root / "templates" / "plate_kernels.pyx.jinja"
+    template.write_text(template.read_text() + "# a change\n")
+    lines = []
+    assert gen.generate(root, check=True, log=lines.append) == 1
+    text = "\n".join(lines)
+    assert "generated/plate_kernels.pyx is stale" in text and "+# a change" in text
+    assert gen.generate(ROOT, check=True, log=lines.append) == 0
+
+
+def test_every_generated_file_is_stamped():
+    for name in gen.TEMPLATES:
+        head = (ROOT / "generated" / name).read_text().splitlines()[:6]
+        text = "\n".join(head)
+        assert "generated — do not edit" in text and "template: " in text
+        assert "inputs: sha256 " in text and "operations: energy_density=" in text
+
+
+def test_operation_counts_stay_within_budget():
+    ops = plate_kernels.OPERATIONS
+    assert ops == json.loads((ROOT / "generated" / gen.OPTIONS_FILE).read_text())["operations"]
+    for name, budget in BUDGET.items():
+        assert ops[name] <= budget, f"{name}: {ops[name]} operations, budget {budget}"
+    # The paper's |n|³ costs one sqrt at most per kernel that needs it, and no pow().
+    source = (ROOT / "generated" / "plate_kernels.pyx").read_text()
+    assert "pow(" not in source
+
+
+def test_unit_normal_option_regenerates_a_working_kernel(tmp_path):
+    root = checkout(tmp_path)
+    shutil.copy(ROOT / "setup.py", root)
+    assert gen.generate(root, {"curvature_normalization": "unit"}, rebuild=False, log=lambda s: None) == 0
+    assert json.loads((root / "generated" / gen.OPTIONS_FILE).read_text())["options"] == {
+        "curvature_normalization": "unit"}
+    done = subprocess.run([sys.executable, "setup.py", "-q", "build_ext", "--build-lib", "lib"],
+                          cwd=root, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    path = next((root / "lib").rglob("plate_kernels*.so"))
+    spec = importlib.util.spec_from_file_location("plate_kernels", path)
+    unit = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(unit)
+    assert unit.CURVATURE_NORMALIZATION == "unit"
+    D = np.array([1.0, 1.2, 0.4, 0.3, 0.1])
+    # A cylinder of radius R stretched by λ along p1: |n| = λ, so the two options differ by λ².
+    R, lam, p1 = 0.5, 1.1, 0.3
+    c, s = np.cos(p1 / R), np.sin(p1 / R)
+    q = np.array([lam * c, 0, lam * s, 0, 1, 0, -lam * s / R, 0, lam * c / R, 0, 0, 0, 0, 0, 0])
+    out_u, out_c = np.empty(6), np.empty(6)
+    unit.strain_curvature(q, out_u)
+    plate_kernels.strain_curvature(q, out_c)
+    assert abs(out_u[3] / (lam**2 / R / lam) - 1) < 1e-13
+    assert abs(out_c[3] / (lam**2 / R / lam**3) - 1) < 1e-13
+    g = np.empty(15)
+    H = np.empty((15, 15))
+    unit.energy_hessian(q, D, g, H)
+    step = 1e-6
+    fd = np.array([(unit.energy_density(q + step * d, D) - unit.energy_density(q - step * d, D)) / (2 * step)
+                   for d in np.eye(15)])
+    assert np.abs(g - fd).max() < 1e-6 * np.abs(g).max()
