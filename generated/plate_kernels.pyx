@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 25834dfb34c75cffee354ddc29dfa6007447c086e6fbd74e1bf95d2ece249336
+# inputs: sha256 0269cf02439e6ab29b97ac8ae001ccc594e050c7b95cab19a002dfc7a40d3d81
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=63, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -996,8 +996,8 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
     cdef double g[15]
     cdef double H[225]
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
-    cdef double HB[720]    # [d][c][cc][l] = Σ_dd H[(d,c),(dd,cc)] N[dd][l]
-    cdef double Kl[2304]   # [k][c][cc][l]: tangent with the shape index l innermost
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
     cdef double W, w, s, nk
     cdef int o, i, j, c, cc, g1, g2, d, dd, k, l, idx
     for o in range(3):
@@ -1062,21 +1062,30 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                     N[32 + 4 * i + j] = A[(2 * n1 + g1) * 4 + i] * B[(0 * n2 + g2) * 4 + j]
                     N[48 + 4 * i + j] = A[(1 * n1 + g1) * 4 + i] * B[(1 * n2 + g2) * 4 + j]
                     N[64 + 4 * i + j] = A[(0 * n1 + g1) * 4 + i] * B[(2 * n2 + g2) * 4 + j]
+            # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+            # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
             for d in range(5):
-                for c in range(3):
-                    for cc in range(3):
-                        idx = ((d * 3 + c) * 3 + cc) * 16
-                        for l in range(16):
-                            HB[idx + l] = 0.0
-                        for dd in range(5):
-                            s = w * H[(3 * d + c) * 15 + 3 * dd + cc]
-                            for l in range(16):
-                                HB[idx + l] += s * N[dd * 16 + l]
+                for l in range(16):
+                    HB[(d * 6 + 0) * 16 + l] = w * (H[(3 * d + 0) * 15 + 0] * N[0 + l] + H[(3 * d + 0) * 15 + 3] * N[16 + l] + H[(3 * d + 0) * 15 + 6] * N[32 + l] + H[(3 * d + 0) * 15 + 9] * N[48 + l] + H[(3 * d + 0) * 15 + 12] * N[64 + l])
             for d in range(5):
-                for k in range(16):
-                    nk = N[d * 16 + k]
-                    for idx in range(144):
-                        Kl[k * 144 + idx] += nk * HB[d * 144 + idx]
+                for l in range(16):
+                    HB[(d * 6 + 1) * 16 + l] = w * (H[(3 * d + 1) * 15 + 1] * N[0 + l] + H[(3 * d + 1) * 15 + 4] * N[16 + l] + H[(3 * d + 1) * 15 + 7] * N[32 + l] + H[(3 * d + 1) * 15 + 10] * N[48 + l] + H[(3 * d + 1) * 15 + 13] * N[64 + l])
+            for d in range(5):
+                for l in range(16):
+                    HB[(d * 6 + 2) * 16 + l] = w * (H[(3 * d + 2) * 15 + 2] * N[0 + l] + H[(3 * d + 2) * 15 + 5] * N[16 + l] + H[(3 * d + 2) * 15 + 8] * N[32 + l] + H[(3 * d + 2) * 15 + 11] * N[48 + l] + H[(3 * d + 2) * 15 + 14] * N[64 + l])
+            for d in range(5):
+                for l in range(16):
+                    HB[(d * 6 + 3) * 16 + l] = w * (H[(3 * d + 0) * 15 + 1] * N[0 + l] + H[(3 * d + 0) * 15 + 4] * N[16 + l] + H[(3 * d + 0) * 15 + 7] * N[32 + l] + H[(3 * d + 0) * 15 + 10] * N[48 + l] + H[(3 * d + 0) * 15 + 13] * N[64 + l])
+            for d in range(5):
+                for l in range(16):
+                    HB[(d * 6 + 4) * 16 + l] = w * (H[(3 * d + 0) * 15 + 2] * N[0 + l] + H[(3 * d + 0) * 15 + 5] * N[16 + l] + H[(3 * d + 0) * 15 + 8] * N[32 + l] + H[(3 * d + 0) * 15 + 11] * N[48 + l] + H[(3 * d + 0) * 15 + 14] * N[64 + l])
+            for d in range(5):
+                for l in range(16):
+                    HB[(d * 6 + 5) * 16 + l] = w * (H[(3 * d + 1) * 15 + 2] * N[0 + l] + H[(3 * d + 1) * 15 + 5] * N[16 + l] + H[(3 * d + 1) * 15 + 8] * N[32 + l] + H[(3 * d + 1) * 15 + 11] * N[48 + l] + H[(3 * d + 1) * 15 + 14] * N[64 + l])
+            # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
+            for k in range(16):
+                for idx in range(96):
+                    Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
     if mode == 0:
         return
     for i in range(4):
@@ -1089,10 +1098,16 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 Q[(4 * i + j) * 3 + c] = s
     if mode == 2:
         for k in range(16):
-            for c in range(3):
-                for cc in range(3):
-                    for l in range(16):
-                        K[(3 * k + c) * 48 + 3 * l + cc] = Kl[((k * 3 + c) * 3 + cc) * 16 + l]
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
 
 
 def _expect(name, shape, expected):

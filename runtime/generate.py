@@ -17,6 +17,8 @@ from pathlib import Path
 TEMPLATES = {"plate_kernels.pyx": "plate_kernels.pyx.jinja", "__init__.py": "init.py.jinja"}
 OPTIONS_FILE = "formulation.json"
 MAX_GAUSS = 10
+# Component pairs (c, cc), c <= cc, of the symmetric tangent that the element loop computes.
+COMPONENT_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
 class GenerateError(RuntimeError):
@@ -87,7 +89,7 @@ def render(root, options=None, log=print):
         sources = [(root / "templates" / n).read_bytes() for n in (template, "macros.jinja")]
         digest = hashlib.sha256(b"".join(sources) + json.dumps(spec, sort_keys=True).encode()).hexdigest()
         files[out] = env.get_template(template).render(
-            template=template, digest=digest, ops=ops, max_gauss=MAX_GAUSS, **spec)
+            template=template, digest=digest, ops=ops, max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **spec)
     files[OPTIONS_FILE] = json.dumps({"options": options, "operations": ops}, indent=2, sort_keys=True) + "\n"
     return files
 
