@@ -1,0 +1,134 @@
+"""The work behind `ancf run | static | modes`, for the command line and for Python."""
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ancf.dynamic import Integrator
+from ancf.model import PlateModel
+from ancf.output import Recorder, VTKSeries, point_records, write_summary
+from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
+
+
+def _supported(case):
+    if case.bodies:
+        raise SimulationError(
+            "[[body]]: rigid bodies attached through joints are not available in this version yet; "
+            "remove the [[body]] tables to simulate the plate alone")
+
+
+def _base_summary(case, command):
+    return {"command": command, "case": case.source, "title": case.title}
+
+
+def static(case, out="out", progress=True):
+    """Static equilibrium under the dead loads; writes DIR/summary.json."""
+    _supported(case)
+    model = PlateModel.from_case(case)
+    s = case.solver
+    t0 = time.perf_counter()
+    log = print if progress else None
+    with single_thread_blas():
+        result = solve_static(model, s.load_steps, s.tol, s.max_iter, log=log)
+    x = model.full(result.u)
+    summary = _base_summary(case, "static")
+    summary.update(points=point_records(model, case.output.points, x), load_steps=result.load_steps,
+                   iterations=result.iterations, wall_time_s=time.perf_counter() - t0,
+                   strain_energy=model.strain_energy(result.u))
+    if case.output.vtk_every:
+        VTKSeries(out, model).write(1.0, x)
+    write_summary(out, summary)
+    return summary
+
+
+def modes(case, out="out", progress=True):
+    """Natural frequencies about the undeformed plate or the static equilibrium."""
+    _supported(case)
+    model = PlateModel.from_case(case)
+    t0 = time.perf_counter()
+    u = None
+    if case.modes.about == "static":
+        s = case.solver
+        u = solve_static(model, s.load_steps, s.tol, s.max_iter).u
+    result = natural_modes(model, case.modes.count, u)
+    x = model.full(model.u0() if u is None else u)
+    summary = _base_summary(case, "modes")
+    summary.update(points=point_records(model, case.output.points, x), about=case.modes.about,
+                   frequencies_hz=result.frequencies_hz.tolist(), wall_time_s=time.perf_counter() - t0)
+    if case.output.vtk_every:
+        series = VTKSeries(out, model)
+        for shape in result.shapes:
+            mode = np.zeros(model.mesh.n_dof)
+            mode[model.free] = shape
+            amp = 0.05 * max(model.mesh.a, model.mesh.b) / max(np.abs(series.P @ mode).max(), 1e-300)
+            series.write(len(series.frames) + 1, x + amp * mode)   # "time" = mode number
+    if progress:
+        for i, f in enumerate(result.frequencies_hz, 1):
+            print(f"mode {i}: {f:.6g} Hz")
+    write_summary(out, summary)
+    return summary
+
+
+def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
+             progress=True, title="", summary=None):
+    """Integrate from rest at the reference state to solver.t_end; returns the summary.
+
+    On failure the summary says so (status, error) and the files written so far stay.
+    """
+    integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
+                       solver.tol, solver.max_iter)
+    rec = Recorder(out, model, output_points, vtk_every)
+    n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
+    t0 = time.perf_counter()
+    state = integ.initial_state()
+    rec.record(state.t, state.u, integ.energies(state))
+    summary = dict(summary or {})
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=n_steps, unit="step", desc="ancf run", leave=True)
+    error = None
+    try:
+        with single_thread_blas():
+            for n in range(1, n_steps + 1):
+                h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
+                state = integ.advance(state, h)
+                if n % every == 0 or n == n_steps:
+                    rec.record(state.t, state.u, integ.energies(state))
+                if bar:
+                    bar.update()
+    except SimulationError as err:
+        error = f"{err}. Output up to t = {state.t:.6g} s is in {Path(out)}"
+    finally:
+        if bar:
+            bar.close()
+        rec.close()
+    timing = integ.timing
+    summary.update(
+        status="failed" if error else "ok", points=point_records(model, output_points, model.full(state.u)),
+        t=state.t, steps=timing.steps, wall_time_s=time.perf_counter() - t0,
+        energies=integ.energies(state),
+        timing={"assembly_s": timing.assembly, "factorization_s": timing.factorization,
+                "solve_s": timing.solve, "python_s": timing.python(), "newton_iterations": timing.iterations,
+                "factorizations": timing.factorizations})
+    if error:
+        summary["error"] = error
+    if plot:
+        rec.plot(title)
+    write_summary(out, summary)
+    if error:
+        raise SimulationError(error)
+    return summary
+
+
+def run(case, out="out", progress=True):
+    """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG."""
+    _supported(case)
+    model = PlateModel.from_case(case)
+    o = case.output
+    return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
+                    case.title or "", _base_summary(case, "run"))
+
+
+COMMANDS = {"run": run, "static": static, "modes": modes}

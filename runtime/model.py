@@ -1,0 +1,206 @@
+"""A plate model: mesh, material, boundary conditions by elimination, dead loads, damping.
+
+Solvers see only the unknowns u (the coordinates no boundary condition fixes): the mass
+matrix, the external force, and the internal and damping forces with their Jacobians, all
+assembled into sparse matrices over one pattern.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sps
+
+from ancf.assembly import Assembler
+from ancf.element import PlateElement, gauss_rule, rigidities, shape_functions
+from ancf.mesh import NODAL, PlateMesh
+
+BOUNDARY_TYPES = ("clamped", "simply-supported")
+DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
+# Nodal types fixed by each condition, in [r, r_,1, r_,2, r_,12]: a clamped edge fixes
+# everything; a simply supported one fixes r and the slope along the edge.
+FIXED_TYPES = {"clamped": {"p1": (0, 1, 2, 3), "p2": (0, 1, 2, 3)},
+               "simply-supported": {"p1": (0, 2), "p2": (0, 1)}}
+
+
+@dataclass(frozen=True)
+class DampingModel:
+    model: str = "none"
+    alpha: float = 0.0
+    alpha1: float = 0.0
+    alpha2: float = 0.0
+    beta1: float = 0.0
+    beta2: float = 0.0
+
+
+class PlateModel:
+    """An a × b × h plate on an n1 × n2 mesh; `boundaries` is [(edge, type)], loads are
+    dicts {"edge", "force_per_length"} | {"point", "force"} | {"pressure"}."""
+
+    def __init__(self, a, b, h, n1, n2, density, E11, E22=None, G12=None, nu12=0.3, *,
+                 boundaries=(), gravity=(0.0, 0.0, -9.81), loads=(), damping=None, gauss=5):
+        E22 = E11 if E22 is None else E22
+        G12 = E11 / (2 * (1 + nu12)) if G12 is None else G12
+        self.mesh = PlateMesh(a, b, n1, n2)
+        self.h, self.density = float(h), float(density)
+        self.mu = self.density * self.h
+        self.material = (float(E11), float(E22), float(G12), float(nu12))
+        self.rigidities = rigidities(E11, E22, G12, nu12, h)
+        self.element = PlateElement(self.mesh.da, self.mesh.db, h, self.rigidities, gauss)
+        self.x0 = self.mesh.reference()
+        self.boundaries = tuple(boundaries)
+        fixed = np.zeros(self.mesh.n_dof, dtype=bool)
+        for edge, kind in self.boundaries:
+            if kind not in BOUNDARY_TYPES:
+                raise ValueError(f"boundary type {kind!r}: expected one of {', '.join(BOUNDARY_TYPES)}")
+            for node in self.mesh.edge_nodes(edge):
+                for t in FIXED_TYPES[kind][edge[:2]]:
+                    fixed[NODAL * node + 3 * t:NODAL * node + 3 * t + 3] = True
+        self.free = np.flatnonzero(~fixed)
+        self.reduced = np.full(self.mesh.n_dof, -1, dtype=np.int64)
+        self.reduced[self.free] = np.arange(len(self.free))
+        self.assembler = Assembler(self.mesh.dofs, self.reduced)
+        ne = self.mesh.n_elements
+        self.element_mass = self.element.mass(self.mu)
+        self.M = self.assembler.matrix(np.broadcast_to(self.element_mass, (ne, 48, 48)))
+        self.gravity = np.asarray(gravity, dtype=float)
+        self.loads = tuple(loads)
+        self.F = self._external_force()
+        self.damping = damping or DampingModel()
+        if self.damping.model not in DAMPING_MODELS:
+            raise ValueError(f"damping model {self.damping.model!r}: expected one of {', '.join(DAMPING_MODELS)}")
+        self._sbar = np.kron(self.element.load(), np.eye(3))      # (3, 48)
+        self._buffers = (np.empty((ne, 48)), np.empty((ne, 48, 48)))
+
+    @classmethod
+    def from_case(cls, case):
+        """The model of a validated case (ancf.case.Case)."""
+        p, m = case.plate, case.material
+        loads = []
+        for load in case.loads:
+            if load.kind == "edge":
+                loads.append({"edge": load.edge, "force_per_length": load.force_per_length})
+            elif load.kind == "point":
+                loads.append({"point": load.point, "force": load.force})
+            else:
+                loads.append({"pressure": load.pressure})
+        d = case.damping
+        return cls(p.length, p.width, p.thickness, case.mesh.n1, case.mesh.n2, m.density,
+                   m.E11, m.E22, m.G12, m.nu12,
+                   boundaries=[(bc.edge, bc.type) for bc in case.boundaries],
+                   gravity=case.gravity, loads=loads, gauss=case.solver.gauss,
+                   damping=DampingModel(d.model, d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2))
+
+    # ------------------------------------------------------------------ coordinates
+    @property
+    def n(self):
+        return len(self.free)
+
+    def full(self, u):
+        """Global coordinates: the unknowns u, and the reference values where fixed."""
+        x = self.x0.copy()
+        x[self.free] = u
+        return x
+
+    def u0(self):
+        return self.x0[self.free].copy()
+
+    def _elements(self, u):
+        return self.full(u)[self.mesh.dofs]
+
+    # ------------------------------------------------------------------ forces
+    def _external_force(self):
+        """Dead loads: gravity μg, pressure, edge line loads and point forces (global)."""
+        mesh, ne = self.mesh, self.mesh.n_elements
+        F = np.zeros(self.mesh.n_dof)
+        area = np.zeros(3)
+        area += self.mu * self.gravity
+        for load in self.loads:
+            if "pressure" in load:
+                area += np.array([0.0, 0.0, -float(load["pressure"])])
+        np.add.at(F, self.mesh.dofs, np.broadcast_to(self.element.gravity(1.0, area), (ne, 48)))
+        for load in self.loads:
+            if "edge" in load:
+                F += self._edge_load(load["edge"], np.asarray(load["force_per_length"], float))
+            elif "point" in load:
+                e, l1, l2 = mesh.locate(*load["point"])
+                S = shape_functions(l1, l2, mesh.da, mesh.db)
+                np.add.at(F, mesh.dofs[e], np.kron(S, np.asarray(load["force"], float)))
+        return F[self.free]
+
+    def _edge_load(self, edge, f):
+        """∫ Sᵀ f ds along an edge, by a Gauss rule exact for the cubic shape functions."""
+        mesh = self.mesh
+        F = np.zeros(mesh.n_dof)
+        along_p2 = edge.startswith("p1")
+        length = mesh.db if along_p2 else mesh.da
+        s, w = gauss_rule(3, length)
+        at = 0.0 if edge.endswith("0") else (mesh.da if along_p2 else mesh.db)
+        for e in mesh.edge_elements(edge):
+            for si, wi in zip(s, w):
+                S = shape_functions(at, si, mesh.da, mesh.db) if along_p2 else shape_functions(si, at, mesh.da, mesh.db)
+                np.add.at(F, mesh.dofs[e], wi * np.kron(S, f))
+        return F
+
+    def internal_force(self, u):
+        Q = self.element.force(self._elements(u), out=self._buffers[0])
+        return self.assembler.vector(Q)
+
+    def internal_force_tangent(self, u):
+        Q, K = self.element.force_tangent(self._elements(u), out=self._buffers)
+        return self.assembler.vector(Q), self.assembler.matrix(K)
+
+    def strain_energy(self, u):
+        return float(self.element.energy(self._elements(u)).sum())
+
+    def damping_force(self, v, jacobian=True):
+        """Q_d(v) and ∂Q_d/∂v (DESIGN.md section 2, damping (a)-(c)); v is the velocity of u."""
+        d = self.damping
+        if d.model == "none":
+            return np.zeros(self.n), (sps.csr_matrix((self.n, self.n)) if jacobian else None)
+        if d.model == "mass-proportional":
+            return d.alpha * (self.M @ v), (d.alpha * self.M if jacobian else None)
+        vfull = np.zeros(self.mesh.n_dof)
+        vfull[self.free] = v
+        ve = vfull[self.mesh.dofs]                                  # (ne, 48)
+        area = self.mesh.da * self.mesh.db
+        vc = ve @ self._sbar.T / area                               # mean velocity (ne, 3)
+        speed = np.linalg.norm(vc, axis=1)
+        unit = np.divide(vc, speed[:, None], out=np.zeros_like(vc), where=speed[:, None] > 0)
+        if d.model == "quadratic":
+            f = (d.alpha1 + d.alpha2 * speed)[:, None] * vc
+            Q = f @ self._sbar
+            if not jacobian:
+                return self.assembler.vector(Q), None
+            dfdv = ((d.alpha1 + d.alpha2 * speed)[:, None, None] * np.eye(3)
+                    + d.alpha2 * speed[:, None, None] * unit[:, :, None] * unit[:, None, :])
+            J = np.einsum("ai,eab,bj->eij", self._sbar, dfdv, self._sbar) / area
+        else:
+            Mv = ve @ self.element_mass                             # symmetric mass
+            Q = (d.beta1 + d.beta2 * speed)[:, None] * Mv
+            if not jacobian:
+                return self.assembler.vector(Q), None
+            J = ((d.beta1 + d.beta2 * speed)[:, None, None] * self.element_mass
+                 + d.beta2 * np.einsum("ei,ea,aj->eij", Mv, unit, self._sbar) / area)
+        return self.assembler.vector(Q), self.assembler.matrix(J)
+
+    # ------------------------------------------------------------------ output helpers
+    def point_matrix(self, points):
+        """Sparse (3·npts, n_dof) map of global coordinates to positions at material points."""
+        rows, cols, vals = [], [], []
+        for i, (p1, p2) in enumerate(points):
+            e, l1, l2 = self.mesh.locate(p1, p2)
+            S = shape_functions(l1, l2, self.mesh.da, self.mesh.db)
+            for c in range(3):
+                rows += [3 * i + c] * 16
+                cols += list(self.mesh.dofs[e, c::3])
+                vals += list(S)
+        return sps.csr_matrix((vals, (rows, cols)), shape=(3 * len(points), self.mesh.n_dof))
+
+    def surface_grid(self, per_element=4):
+        """Points sampling the mid-surface, and quads over them, for VTK output."""
+        n1, n2 = self.mesh.n1 * per_element, self.mesh.n2 * per_element
+        p1 = np.linspace(0, self.mesh.a, n1 + 1)
+        p2 = np.linspace(0, self.mesh.b, n2 + 1)
+        points = [(x, y) for x in p1 for y in p2]
+        ids = np.arange(len(points)).reshape(n1 + 1, n2 + 1)
+        quads = np.stack([ids[:-1, :-1], ids[1:, :-1], ids[1:, 1:], ids[:-1, 1:]], axis=-1).reshape(-1, 4)
+        return points, quads

@@ -1,0 +1,116 @@
+"""What a run leaves in its folder: summary.json, points.csv, energies.csv, VTK, a PNG plot.
+
+Rows are flushed as they are recorded, so a run that stops early leaves readable files.
+"""
+import csv
+import json
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+
+def point_records(model, points, x):
+    """The summary's "points": material point, position and displacement."""
+    P = model.point_matrix(points)
+    pos = (P @ x).reshape(-1, 3)
+    ref = (P @ model.x0).reshape(-1, 3)
+    return [{"p": [float(p1), float(p2)], "position": pos[i].tolist(), "displacement": (pos[i] - ref[i]).tolist()}
+            for i, (p1, p2) in enumerate(points)]
+
+
+def write_summary(out, summary):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "summary.json"
+    path.write_text(json.dumps(summary, indent=2) + "\n")
+    return path
+
+
+class VTKSeries:
+    """Deformed mid-surface frames (.vtu, via meshio) and a ParaView collection (.pvd)."""
+
+    def __init__(self, out, model, per_element=4):
+        self.dir = Path(out) / "vtk"
+        self.dir.mkdir(parents=True, exist_ok=True)
+        points, self.quads = model.surface_grid(per_element)
+        self.P = model.point_matrix(points)
+        self.ref = (self.P @ model.x0).reshape(-1, 3)
+        self.frames = []
+
+    def write(self, t, x):
+        import meshio
+        pos = (self.P @ x).reshape(-1, 3)
+        name = f"plate_{len(self.frames):05d}.vtu"
+        meshio.Mesh(pos, [("quad", self.quads)], point_data={"displacement": pos - self.ref}).write(self.dir / name)
+        self.frames.append((t, name))
+        self._collection()
+
+    def _collection(self):
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" file={quoteattr("vtk/" + n)}/>' for t, n in self.frames)
+        (self.dir.parent / "plate.pvd").write_text(
+            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+            f"{rows}\n  </Collection>\n</VTKFile>\n")
+
+
+class Recorder:
+    """Time series of the output points and the energies, written row by row."""
+
+    def __init__(self, out, model, points, vtk_every=0):
+        self.out = Path(out)
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.model, self.points = model, [tuple(p) for p in points]
+        self.P = model.point_matrix(self.points)
+        self.ref = (self.P @ model.x0).reshape(-1, 3)
+        self._pf = open(self.out / "points.csv", "w", newline="")
+        self._points = csv.writer(self._pf)
+        self._points.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(self.points)) for c in "xyz"])
+        self._ef = open(self.out / "energies.csv", "w", newline="")
+        self._energies = csv.writer(self._ef)
+        self._energies.writerow(["t", "kinetic", "strain", "external", "dissipated", "total"])
+        self.vtk = VTKSeries(self.out, model) if vtk_every else None
+        self.vtk_every = vtk_every
+        self.times, self.positions = [], []
+        self.count = 0
+
+    def record(self, t, u, energies):
+        x = self.model.full(u)
+        pos = (self.P @ x).reshape(-1, 3)
+        self.times.append(t)
+        self.positions.append(pos)
+        self._points.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in pos.ravel()])
+        self._energies.writerow([f"{t:.9g}"] + [f"{energies[k]:.12g}" for k in
+                                                ("kinetic", "strain", "external", "dissipated", "total")])
+        self._pf.flush()
+        self._ef.flush()
+        if self.vtk and self.count % self.vtk_every == 0:
+            self.vtk.write(t, x)
+        self.count += 1
+
+    def close(self):
+        self._pf.close()
+        self._ef.close()
+
+    def plot(self, title=""):
+        """displacements.png: the output points' displacements against time."""
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        if not self.times:
+            return None
+        t = np.array(self.times)
+        d = np.array(self.positions) - self.ref[None]
+        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+        for c, ax in enumerate(axes):
+            for i, p in enumerate(self.points):
+                ax.plot(t, d[:, i, c], label=f"p = ({p[0]:g}, {p[1]:g})")
+            ax.set_ylabel(f"u{'xyz'[c]} (m)")
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=8)
+        axes[0].set_title(title)
+        axes[-1].set_xlabel("t (s)")
+        fig.tight_layout()
+        path = self.out / "displacements.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path
