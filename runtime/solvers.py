@@ -87,7 +87,9 @@ def solve_static(model, load_steps=10, tol=1e-8, max_iter=30, u=None, log=None, 
     scale = max(_norm(F), 1e-300)
     lam, dlam, accepted, its = 0.0, 1.0 / load_steps, 0, 0
     while lam < 1.0:
-        target = min(1.0, lam + dlam)
+        target = lam + dlam
+        if target > 1.0 - 1e-9:      # no sliver of a step from rounding in the increments
+            target = 1.0
 
         def residual_tangent(x, target=target):
             Q, K = model.internal_force_tangent(x)

@@ -1,0 +1,93 @@
+"""The command line and the output contract of DESIGN.md section 5."""
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from ancf.case import load_case
+from ancf.cli import main
+from ancf.model import PlateModel
+from ancf.solvers import solve_static
+
+
+@pytest.fixture(scope="module")
+def free_plate_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    assert main(["run", "free_plate", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_run_writes_the_summary_and_points_csv(free_plate_run):
+    out = free_plate_run
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "ok" and s["steps"] == 500 and s["wall_time_s"] > 0
+    (point,) = s["points"]
+    assert point["p"] == [0.4, 0.1]
+    assert np.allclose(np.array(point["position"]) - [0.4, 0.1, 0.0], point["displacement"], atol=1e-15)
+    rows = list(csv.reader(open(out / "points.csv")))
+    assert rows[0] == ["t", "x1", "y1", "z1"] and len(rows) == 502
+    assert abs(float(rows[-1][0]) - 1.0) < 1e-12
+    assert np.allclose([float(v) for v in rows[-1][1:]], point["position"], rtol=0, atol=1e-11)
+    assert (out / "displacements.png").stat().st_size > 10_000
+    assert (out / "plate.pvd").is_file() and len(list((out / "vtk").glob("*.vtu"))) == 51
+
+
+def test_free_plate_drops_to_twice_its_static_deflection_at_most(free_plate_run):
+    # A dead load applied at once: a linear plate would overshoot to exactly twice the static
+    # deflection; membrane stiffening keeps the large-deflection plate a little below that.
+    z = np.array([float(r[3]) for r in list(csv.reader(open(free_plate_run / "points.csv")))[1:]])
+    case = load_case("free_plate")
+    model = PlateModel.from_case(case)
+    static = (model.point_matrix([(0.4, 0.1)]) @ model.full(solve_static(model).u))[2]
+    assert 1.8 < z.min() / static < 2.0
+    energies = list(csv.reader(open(free_plate_run / "energies.csv")))
+    strain = max(float(r[2]) for r in energies[1:])
+    assert all(abs(float(r[5])) < 1e-3 * strain for r in energies[1:])   # ρ∞ = 0.8 dissipates little
+
+
+def test_static_and_modes_commands(tmp_path):
+    assert main(["static", "free_plate", "--out", str(tmp_path / "s"), "--quiet"]) == 0
+    s = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert s["points"][0]["displacement"][2] < -0.05 and s["load_steps"] == 10
+    assert main(["modes", "free_plate", "--out", str(tmp_path / "m"), "--quiet"]) == 0
+    m = json.loads((tmp_path / "m" / "summary.json").read_text())
+    f = m["frequencies_hz"]
+    assert len(f) == 6 and f == sorted(f) and 2.02 < f[0] < 2.12     # between beam and plate strip
+    assert m["points"][0]["displacement"] == [0.0, 0.0, 0.0]
+
+
+def test_cases_lists_the_bundled_cases(capsys):
+    assert main(["cases"]) == 0
+    text = capsys.readouterr().out
+    assert "free_plate" in text and "loaded_plate" in text
+
+
+
+
+def test_a_bad_case_gets_one_message_and_no_work(tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(open(load_case("free_plate").source).read().replace("nu = 0.3", "nu = 0.7"))
+    assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "[material] nu = 0.7: must satisfy -1 < nu < 0.5" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_diverging_run_says_where_and_keeps_its_output(tmp_path, capsys):
+    path = tmp_path / "diverge.toml"
+    text = open(load_case("free_plate").source).read()
+    path.write_text(text.replace("t_end = 1.0", "t_end = 1.0\nmax_iter = 1\ntol = 1e-15"))
+    out = tmp_path / "o"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "Newton did not converge in step t = 0" in err and "try a smaller [solver] dt" in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and "residual" in s["error"]
+    rows = list(csv.reader(open(out / "points.csv")))
+    assert rows[0][0] == "t" and rows[1][0] == "0"
+
+
+def test_rigid_bodies_are_refused_clearly_until_joints_exist(tmp_path, capsys):
+    assert main(["run", "loaded_plate", "--out", str(tmp_path / "o"), "--quiet"]) == 1
+    assert "[[body]]: rigid bodies attached through joints are not available" in capsys.readouterr().err
