@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ancf.solvers import SimulationError, factorize
+from ancf.solvers import DirectSolver, SimulationError, factorize
 
 METHODS = ("generalized-alpha", "hht-alpha")
 
@@ -76,6 +76,7 @@ class Integrator:
         self.am, self.af, self.gamma, self.beta = coefficients(self.method, self.rho_inf)
         self._solve = None
         self._length = max(self.model.mesh.a, self.model.mesh.b)
+        self._solver = DirectSolver(symmetric=self.model.damping.model != "quadratic-mass")
 
     def initial_state(self, u=None, v=None, t=0.0):
         """The state at t with the acceleration that satisfies the equations of motion."""
@@ -106,7 +107,7 @@ class Integrator:
         bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂u
         gp = gamma / (beta * h)                     # ∂v/∂u
         full = self.newton == "full"
-        res, scale = np.inf, 1.0
+        res, scale, previous = np.inf, 1.0, np.inf
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
             need_tangent = full or self._solve is None
@@ -127,7 +128,7 @@ class Integrator:
                 return self._accept(s, h, u, v, acc, a, it - 1, t0, Qd)
             if need_tangent:
                 S = (bp * m.M + gp * C + K) if C is not None else (bp * m.M + K)
-                self._solve = factorize(S, symmetric=m.damping.model != "quadratic-mass")
+                self._solve = self._solver.factorize(S)
                 self.timing.factorizations += 1
                 self.timing.factorization += time.perf_counter() - tb
                 tb = time.perf_counter()
@@ -141,8 +142,9 @@ class Integrator:
                 # The residual of a stiff plate has a round-off floor far above tol·|F|; an
                 # increment this small (tol times the plate's size) is converged all the same.
                 return self._accept(s, h, u, v, acc, a, it, t0)
-            if not full and it % 6 == 0:
-                self._solve = None      # slow convergence of modified Newton: refresh the tangent
+            if not full and (it % 8 == 0 or res >= previous):
+                self._solve = None      # modified Newton converging slowly: refresh the tangent
+            previous = res
         self.timing.total += time.perf_counter() - t0
         self._solve = None
         raise SimulationError(

@@ -155,7 +155,7 @@ class PlateModel:
         """Q_d(v) and ∂Q_d/∂v (DESIGN.md section 2, damping (a)-(c)); v is the velocity of u."""
         d = self.damping
         if d.model == "none":
-            return np.zeros(self.n), (sps.csr_matrix((self.n, self.n)) if jacobian else None)
+            return np.zeros(self.n), None
         if d.model == "mass-proportional":
             return d.alpha * (self.M @ v), (d.alpha * self.M if jacobian else None)
         vfull = np.zeros(self.mesh.n_dof)

@@ -17,31 +17,76 @@ def single_thread_blas():
     return threadpool_limits(limits=1, user_api="blas")
 
 
-DENSE_LIMIT = 600   # below this many unknowns LAPACK's dense Cholesky beats SuperLU
+DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is fastest
+BAND_FLOPS_LIMIT = 1e10  # banded Cholesky while n·(bandwidth+1)² stays below this
 
 
-def factorize(A, symmetric=True):
-    """A direct factorisation of A as a solve function.
+class DirectSolver:
+    """Factorises a sequence of matrices of one sparsity pattern.
 
-    Small symmetric systems: dense Cholesky (LU if A is not positive definite). Larger
-    ones: SciPy's SuperLU, in its symmetric mode (minimum degree on AᵀA + A, diagonal
-    pivots) when A is symmetric, which is several times faster than the default there.
+    Symmetric systems: dense Cholesky when small; banded Cholesky (natural or reverse
+    Cuthill–McKee order, whichever band is narrower, worked out once per pattern) when the
+    band is narrow; SciPy's SuperLU otherwise, and whenever Cholesky finds the matrix not
+    positive definite. Unsymmetric systems: SuperLU.
     """
-    if A.shape[0] <= DENSE_LIMIT:
-        D = A.toarray()
-        if symmetric:
+
+    def __init__(self, symmetric=True):
+        self.symmetric = symmetric
+        self._pattern = None
+
+    def _analyse(self, A):
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+        n = A.shape[0]
+        rows = np.repeat(np.arange(n), np.diff(A.indptr))
+        best = None
+        for perm in (np.arange(n), reverse_cuthill_mckee(A, symmetric_mode=True)):
+            inv = np.empty_like(perm)
+            inv[perm] = np.arange(n)
+            pi, pj = inv[rows], inv[A.indices]
+            bw = int(np.abs(pi - pj).max()) if len(pi) else 0
+            if best is None or bw < best[0]:
+                best = (bw, perm, pi, pj)
+        bw, perm, pi, pj = best
+        upper = pi <= pj
+        self._pattern = (A.indptr.copy(), A.indices.copy())
+        self._band = (bw, perm, bw + pi[upper] - pj[upper], pj[upper], np.flatnonzero(upper))
+        self._banded = n * (bw + 1) ** 2 < BAND_FLOPS_LIMIT
+
+    def factorize(self, A):
+        A = A.tocsr()
+        n = A.shape[0]
+        if self.symmetric and n <= DENSE_LIMIT:
             try:
-                c = sla.cho_factor(D, check_finite=False)
+                c = sla.cho_factor(A.toarray(), check_finite=False)
                 return lambda b: sla.cho_solve(c, b, check_finite=False)
             except np.linalg.LinAlgError:
                 pass
-        f = sla.lu_factor(D, check_finite=False)
-        return lambda b: sla.lu_solve(f, b, check_finite=False)
-    A = A.tocsc()
-    if symmetric:
-        return spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                         options={"SymmetricMode": True}).solve
-    return spla.splu(A).solve
+        elif self.symmetric:
+            A.sort_indices()
+            same = (self._pattern is not None and np.array_equal(self._pattern[0], A.indptr)
+                    and np.array_equal(self._pattern[1], A.indices))
+            if not same:
+                self._analyse(A)
+            if self._banded:
+                bw, perm, bi, bj, keep = self._band
+                ab = np.zeros((bw + 1, n))
+                ab[bi, bj] = A.data[keep]
+                try:
+                    cb = sla.cholesky_banded(ab, check_finite=False)
+                except np.linalg.LinAlgError:
+                    cb = None
+                if cb is not None:
+                    def solve(b):
+                        x = np.empty_like(b)
+                        x[perm] = sla.cho_solve_banded((cb, False), b[perm], check_finite=False)
+                        return x
+                    return solve
+        return spla.splu(A.tocsc()).solve
+
+
+def factorize(A, symmetric=True):
+    """One factorisation of A as a solve function (see DirectSolver)."""
+    return DirectSolver(symmetric).factorize(A)
 
 
 def _norm(x):
@@ -63,12 +108,13 @@ def newton(residual_tangent, u, tol, max_iter, scale, length):
     """
     r, K = residual_tangent(u)
     res = _norm(r)
+    solver = DirectSolver(symmetric=True)
     for it in range(1, max_iter + 1):
         if not np.isfinite(res):
             return u, False, it, res
         if res <= tol * scale:
             return u, True, it - 1, res
-        du = factorize(K)(r)
+        du = solver.factorize(K)(r)
         u = u - du
         r, K = residual_tangent(u)
         res = _norm(r)
