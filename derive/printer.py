@@ -63,7 +63,8 @@ def flop_count(expr):
     """Floating-point operations of an expression as the printer emits it.
 
     Add and Mul with n arguments cost n-1, a negation or reciprocal 1, an integer power
-    |n|-1 multiplications (+1 division when negative), a half-integer power one sqrt more.
+    |n|-1 multiplications (+1 division when negative), a half-integer power x^(k+1/2) its
+    x^k, one sqrt and one product more.
     """
     if expr.is_Atom:
         return 0
@@ -78,8 +79,8 @@ def flop_count(expr):
         if ex.is_Integer:
             own = abs(int(ex)) - 1 + (1 if ex < 0 else 0)
         elif ex.is_Rational and ex.q == 2:
-            whole = abs(ex.p) // 2
-            own = whole + (1 if ex < 0 else 0)  # (whole-1) products, one more by sqrt, 1/x
+            whole = abs(ex.p) // 2              # x^whole (whole-1 products) times sqrt(x)
+            own = (whole + 1 if whole else 1) + (1 if ex < 0 else 0)
         args = (base,)
     else:
         own = 1

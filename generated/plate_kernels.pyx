@@ -1,8 +1,8 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 0269cf02439e6ab29b97ac8ae001ccc594e050c7b95cab19a002dfc7a40d3d81
-# operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=63, hermite=53, rigidities=15, mass16=70, load16=13
+# inputs: sha256 a127725c493e4cf14c00401e660949f57bcd9dde474e4bf7108099c1fa096b04
+# operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
 
@@ -17,7 +17,7 @@ from libc.math cimport sqrt
 from libc.string cimport memset
 
 CURVATURE_NORMALIZATION = "cubed"
-OPERATIONS = { "energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259, "strain_curvature": 63, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13 }
+OPERATIONS = { "energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259, "strain_curvature": 64, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13 }
 # Derivative orders (p1, p2) of the local vectors r_,1 r_,2 r_,11 r_,12 r_,22.
 ORDERS = ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2), )
 # Element shape index k -> (corner along p1, corner along p2, nodal type in [r, r_,1, r_,2, r_,12]).
@@ -698,7 +698,7 @@ cdef inline void _energy_hessian(const double* q, const double* P, double* g, do
     H[224] = t147*t423
 
 cdef inline void _strain_curvature(const double* q, double* out) noexcept nogil:
-    # (ε11, ε22, ε12, κ11, κ22, κ12); 63 operations after CSE
+    # (ε11, ε22, ε12, κ11, κ22, κ12); 64 operations after CSE
     cdef double t0 = q[0]*q[4] - q[1]*q[3]
     cdef double t1 = q[1]*q[5] - q[2]*q[4]
     cdef double t2 = -q[0]*q[5] + q[2]*q[3]

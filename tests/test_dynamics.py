@@ -82,3 +82,28 @@ def test_newton_failure_names_the_time_the_residual_and_what_to_try():
     integ = Integrator(m, 0.05, max_iter=1, tol=1e-14)
     with pytest.raises(Exception, match=r"t = 0 -> 0.00625 s: residual .* try a smaller \[solver\] dt"):
         integ.advance(integ.initial_state(), 0.05)
+
+
+def test_modes_about_a_static_state_match_small_vibrations_about_it():
+    # Gravity along the strip's length (x) pulls the cantilever taut; bending about that
+    # state is stiffer. The integrator, started on the static state with a small push in
+    # the first mode, oscillates with the modal solver's period about that state.
+    from ancf.solvers import solve_static
+    m = PlateModel(0.4, 0.02, 4e-4, 4, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
+                   gravity=(200.0, 0, 0))
+    flat = natural_modes(m, 1).frequencies_hz[0]
+    us = solve_static(m).u
+    modal = natural_modes(m, 1, us)
+    f = modal.frequencies_hz[0]
+    assert f > 1.1 * flat
+    T = 1 / f
+    integ = Integrator(m, T / 100, rho_inf=1.0, tol=1e-10)
+    s = integ.initial_state(us, 1e-3 * modal.shapes[0])
+    P = m.point_matrix([(0.4, 0.01)])
+    t, z = [], []
+    for _ in range(500):
+        s = integ.advance(s, T / 100)
+        t.append(s.t)
+        z.append((P @ m.full(s.u))[2])
+    measured = period(np.array(t), np.array(z))
+    assert abs(measured / T - 1 - (2 * np.pi / 100) ** 2 / 12) < 1e-3
