@@ -10,7 +10,8 @@ from setuptools import Extension, setup
 
 cflags = shlex.split(os.environ.get("ANCF_CFLAGS", "-O3 -march=native")) + ["-fopenmp"]
 extensions = [
-    Extension("ancf.generated.plate_kernels", ["generated/plate_kernels.pyx"],
-              extra_compile_args=cflags, extra_link_args=["-fopenmp"]),
+    Extension(f"ancf.generated.{name}", [f"generated/{name}.pyx"],
+              extra_compile_args=cflags, extra_link_args=["-fopenmp"])
+    for name in ("plate_kernels", "multibody_kernels")
 ]
 setup(ext_modules=cythonize(extensions, compiler_directives={"language_level": 3}, quiet=True))

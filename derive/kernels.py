@@ -5,7 +5,7 @@ input hash stamped on each generated file can be taken over its JSON form.
 """
 import sympy as sp
 
-from . import energy, hermite, mass, strain
+from . import energy, hermite, mass, rigid, strain
 from .printer import KernelPrinter, flop_count
 
 DEFAULT_OPTIONS = {"curvature_normalization": "cubed"}
@@ -93,6 +93,41 @@ def rigidity_kernel():
                      "(D11, D22, D12, D1122) of an orthotropic plate")
 
 
+def body_kernels():
+    """Euler-parameter rotational dynamics: the inertia force and its three Jacobians."""
+    p, pd, pdd = (sp.symbols(f"{n}0:4", real=True) for n in ("p", "pd", "pdd"))
+    J = sp.symbols("J0:3", positive=True)
+    slots = {**_slots(p, "p"), **_slots(pd, "pd"), **_slots(pdd, "pdd"), **_slots(J, "J")}
+    F = rigid.rotational_inertia_force(list(p), list(pd), list(pdd), J)
+    outs = [(f"F[{i}]", f) for i, f in enumerate(F)]
+    for name, wrt in (("Fq", p), ("Fv", pd), ("Fa", pdd)):
+        outs += [(f"{name}[{4 * i + j}]", sp.diff(F[i], wrt[j])) for i in range(4) for j in range(4)]
+    A = rigid.rotation(sp.Matrix(p))
+    T = rigid.rotational_kinetic_energy(list(p), list(pd), J)
+    return [
+        pointwise("body_inertia", "const double* p, const double* pd, const double* pdd, const double* J, "
+                  "double* F, double* Fq, double* Fv, double* Fa", outs, slots,
+                  "F = d/dt ∂T/∂ṗ − ∂T/∂p and ∂F/∂p, ∂F/∂ṗ, ∂F/∂p̈ (4×4 each)"),
+        pointwise("body_frame", "const double* p, const double* pd, const double* J, double* A, double* T",
+                  [(f"A[{i}]", A[i // 3, i % 3]) for i in range(9)] + [("T[0]", T)], slots,
+                  "A(p) (3×3, row-major) and the rotational kinetic energy"),
+    ]
+
+
+def joint_kernel():
+    """The eight joint rows and their exact Jacobian in x = (r_i, τ1, τ2, r_j, p)."""
+    x = sp.symbols("x0:16", real=True)
+    c = sp.symbols("c0:12", real=True)
+    ri, t1, t2, rj = (sp.Matrix(x[3 * k:3 * k + 3]) for k in range(4))
+    offset, c1, c2, axis = (sp.Matrix(c[3 * k:3 * k + 3]) for k in range(4))
+    rows = rigid.joint_constraints(ri, t1, t2, rj, sp.Matrix(x[12:16]), offset, c1, c2, axis)
+    outs = [(f"phi[{i}]", f) for i, f in enumerate(rows)]
+    outs += [(f"Jx[{16 * i + j}]", sp.diff(f, x[j])) for i, f in enumerate(rows) for j in range(16)]
+    return pointwise("joint", "const double* x, const double* c, double* phi, double* Jx", outs,
+                     {**_slots(x, "x"), **_slots(c, "c")},
+                     "joint rows f1 (3), f2 (3), revolute (2) and ∂/∂x (8×16); c = (r_ij, c1, c2, axis)")
+
+
 def plate_spec(options=None):
     """Everything the plate template renders, as plain data."""
     opts = {**DEFAULT_OPTIONS, **(options or {})}
@@ -108,4 +143,5 @@ def plate_spec(options=None):
         "orders": [list(o) for o in hermite.LOCAL_VECTOR_ORDERS],
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
         "kernels": {k["name"]: k for k in kernels},
+        "multibody": {k["name"]: k for k in body_kernels() + [joint_kernel()]},
     }

@@ -7,15 +7,22 @@ import numpy as np
 
 from ancf.dynamic import Integrator
 from ancf.model import PlateModel
-from ancf.output import Recorder, VTKSeries, point_records, write_summary
+from ancf.output import Recorder, VTKSeries, body_records, point_records, write_summary
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
 
 
-def _supported(case):
+def _plate_only(case, command):
     if case.bodies:
         raise SimulationError(
-            "[[body]]: rigid bodies attached through joints are not available in this version yet; "
-            "remove the [[body]] tables to simulate the plate alone")
+            f"[[body]]: `ancf {command}` works on the plate alone (constraints are in the dynamic "
+            "solver only); use `ancf run`, or remove the [[body]] tables")
+
+
+def system_of(case):
+    """The plate, or the plate with its rigid bodies and joints."""
+    from ancf.multibody import Mechanism
+    plate = PlateModel.from_case(case)
+    return Mechanism.from_case(case, plate) if case.bodies else plate
 
 
 def _base_summary(case, command):
@@ -24,7 +31,7 @@ def _base_summary(case, command):
 
 def static(case, out="out", progress=True):
     """Static equilibrium under the dead loads; writes DIR/summary.json."""
-    _supported(case)
+    _plate_only(case, "static")
     model = PlateModel.from_case(case)
     s = case.solver
     t0 = time.perf_counter()
@@ -44,7 +51,7 @@ def static(case, out="out", progress=True):
 
 def modes(case, out="out", progress=True):
     """Natural frequencies about the undeformed plate or the static equilibrium."""
-    _supported(case)
+    _plate_only(case, "modes")
     model = PlateModel.from_case(case)
     t0 = time.perf_counter()
     u = None
@@ -107,6 +114,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     timing = integ.timing
     summary.update(
         status="failed" if error else "ok", points=point_records(model, output_points, model.full(state.u)),
+        bodies=body_records(model, state.u),
         t=state.t, steps=timing.steps, wall_time_s=time.perf_counter() - t0,
         energies=integ.energies(state),
         timing={"assembly_s": timing.assembly, "factorization_s": timing.factorization,
@@ -124,8 +132,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
 
 def run(case, out="out", progress=True):
     """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG."""
-    _supported(case)
-    model = PlateModel.from_case(case)
+    model = system_of(case)
     o = case.output
     return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
                     case.title or "", _base_summary(case, "run"))

@@ -1,15 +1,19 @@
 """Implicit time integration: generalized-α for constrained mechanical systems
 (Arnold & Brüls 2007), with HHT-α as its α_m = 0 member.
 
-Equilibrium is enforced at t_{n+1}: M q̈ + Q_e(u) + Q_d(v) = F, with the acceleration-like
-variable a carrying the numerical damping. ρ∞ = 1 is the trapezoidal rule.
+Equilibrium is enforced at t_{n+1}: M q̈ + f(q, v) + Φ_qᵀ λ = 0, Φ(q) = 0 (index 3), with
+the acceleration-like variable a carrying the numerical damping. ρ∞ = 1 is the
+trapezoidal rule. The system (a PlateModel, or a Mechanism with bodies and joints) gives
+the residual and its Newton matrix; the constraint rows are scaled by β′ so that the
+saddle-point matrix stays balanced for any step.
 """
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sps
 
-from ancf.solvers import DirectSolver, SimulationError, factorize
+from ancf.solvers import DirectSolver, SimulationError
 
 METHODS = ("generalized-alpha", "hht-alpha")
 
@@ -49,10 +53,11 @@ class Timing:
 @dataclass
 class State:
     t: float
-    u: np.ndarray
+    u: np.ndarray         # coordinates q
     v: np.ndarray
     acc: np.ndarray       # q̈
     a: np.ndarray         # the acceleration-like variable of generalized-α
+    lam: np.ndarray       # Lagrange multipliers
     dissipated: float = 0.0
     damping_power: float = 0.0
 
@@ -75,93 +80,98 @@ class Integrator:
             raise ValueError(f"newton = {self.newton!r}: expected full or modified")
         self.am, self.af, self.gamma, self.beta = coefficients(self.method, self.rho_inf)
         self._solve = None
-        self._length = max(self.model.mesh.a, self.model.mesh.b)
-        self._solver = DirectSolver(symmetric=self.model.damping.model != "quadratic-mass")
+        self._length = self.model.length
+        self._solver = DirectSolver(symmetric=self.model.symmetric and self.model.m == 0)
 
     def initial_state(self, u=None, v=None, t=0.0):
-        """The state at t with the acceleration that satisfies the equations of motion."""
+        """The state at t with the accelerations and multipliers the equations require."""
         m = self.model
-        u = m.u0() if u is None else np.array(u, dtype=float)
+        u = m.q0() if u is None else np.array(u, dtype=float)
         v = np.zeros(m.n) if v is None else np.array(v, dtype=float)
-        Qd, _ = m.damping_force(v, jacobian=False)
-        acc = factorize(m.M)(m.F - m.internal_force(u) - Qd)
-        return State(t, u, v, acc, acc.copy(), 0.0, float(Qd @ v))
+        acc, lam, power = m.initial_acceleration(u, v)
+        return State(t, u, v, acc, acc.copy(), lam, 0.0, power)
 
     def energies(self, s):
         """Kinetic, strain, external (dead-load potential) and dissipated energy, and their sum."""
-        m = self.model
-        T = 0.5 * float(s.v @ (m.M @ s.v))
-        U = m.strain_energy(s.u)
-        V = -float(m.F @ (s.u - m.u0()))
-        return {"kinetic": T, "strain": U, "external": V, "dissipated": s.dissipated,
-                "total": T + U + V + s.dissipated}
+        e = self.model.energies(s.u, s.v)
+        e["dissipated"] = s.dissipated
+        e["total"] = e["kinetic"] + e["strain"] + e["external"] + s.dissipated
+        return e
+
+    def _matrix(self, res, s_c):
+        if res.J is None:
+            return res.A
+        return sps.bmat([[res.A, s_c * res.J.T], [s_c * res.J, None]], format="csr")
 
     def step(self, s, h):
         """One step of size h from state s; returns the new state or raises SimulationError."""
         m, am, af, gamma, beta = self.model, self.am, self.af, self.gamma, self.beta
         t0 = time.perf_counter()
-        acc = s.acc.copy()
+        n = m.n
+        acc, lam = s.acc.copy(), s.lam.copy()
         a = (af * s.acc - am * s.a + (1 - af) * acc) / (1 - am)
         u = s.u + h * s.v + h * h * ((0.5 - beta) * s.a + beta * a)
         v = s.v + h * ((1 - gamma) * s.a + gamma * a)
-        bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂u
-        gp = gamma / (beta * h)                     # ∂v/∂u
+        bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂q
+        gp = gamma / (beta * h)                     # ∂v/∂q
         full = self.newton == "full"
-        res, scale, previous = np.inf, 1.0, np.inf
+        res_norm, scale, previous, cons = np.inf, 1.0, np.inf, 0.0
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
             need_tangent = full or self._solve is None
-            if need_tangent:
-                Q, K = m.internal_force_tangent(u)
-            else:
-                Q = m.internal_force(u)
-            Qd, C = m.damping_force(v, jacobian=need_tangent)
-            Macc = m.M @ acc
-            r = Macc + Q + Qd - m.F
+            res = m.residual(u, v, acc, lam, bp, gp, need_tangent)
             tb = time.perf_counter()
             self.timing.assembly += tb - ta
-            res = float(np.linalg.norm(r))
-            scale = max(float(np.linalg.norm(m.F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
-            if not np.isfinite(res):
+            res_norm = float(np.linalg.norm(res.r))
+            cons = float(np.linalg.norm(res.phi)) if len(res.phi) else 0.0
+            scale = res.scale
+            if not (np.isfinite(res_norm) and np.isfinite(cons)):
                 break
-            if res <= self.tol * scale:
-                return self._accept(s, h, u, v, acc, a, it - 1, t0, Qd)
+            if res_norm <= self.tol * scale and cons <= self.tol * self._length:
+                return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power)
             if need_tangent:
-                S = (bp * m.M + gp * C + K) if C is not None else (bp * m.M + K)
-                self._solve = self._solver.factorize(S)
+                self._solve = self._solver.factorize(self._matrix(res, bp))
                 self.timing.factorizations += 1
                 self.timing.factorization += time.perf_counter() - tb
                 tb = time.perf_counter()
-            du = -self._solve(r)
+            rhs = np.concatenate([res.r, bp * res.phi]) if len(res.phi) else res.r
+            sol = -self._solve(rhs)
             self.timing.solve += time.perf_counter() - tb
+            du = sol[:n]
             u = u + du
             v = v + gp * du
             acc = acc + bp * du
             a = a + (1 - af) / (1 - am) * bp * du
-            if float(np.linalg.norm(du)) <= self.tol * self._length:
+            if len(res.phi):
+                lam = lam + bp * sol[n:]
+            if float(np.linalg.norm(du)) <= self.tol * self._length and cons <= self.tol * self._length:
                 # The residual of a stiff plate has a round-off floor far above tol·|F|; an
                 # increment this small (tol times the plate's size) is converged all the same.
-                return self._accept(s, h, u, v, acc, a, it, t0)
-            if not full and (it % 8 == 0 or res >= previous):
+                return self._accept(s, h, u, v, acc, a, lam, it, t0, None)
+            if not full and (it % 8 == 0 or res_norm >= previous):
                 self._solve = None      # modified Newton converging slowly: refresh the tangent
-            previous = res
+            previous = res_norm
         self.timing.total += time.perf_counter() - t0
         self._solve = None
         raise SimulationError(
-            f"Newton did not converge in step t = {s.t:.6g} -> {s.t + h:.6g} s: residual {res:.3e} "
-            f"after {self.max_iter} iterations (tolerance {self.tol * scale:.3e})")
+            f"Newton did not converge in step t = {s.t:.6g} -> {s.t + h:.6g} s: residual {res_norm:.3e} "
+            f"after {self.max_iter} iterations (tolerance {self.tol * scale:.3e}"
+            + (f"; constraint violation {cons:.3e} m" if cons else "") + ")")
 
-    def _accept(self, s, h, u, v, acc, a, iterations, t0, Qd=None):
-        if Qd is None:
-            Qd, _ = self.model.damping_force(v, jacobian=False)
-        power = float(Qd @ v)
+    def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power):
+        if power is None:
+            power = self.model.damping_power(v)
         self.timing.iterations += iterations
         self.timing.steps += 1
         self.timing.total += time.perf_counter() - t0
-        return State(s.t + h, u, v, acc, a, s.dissipated + 0.5 * h * (s.damping_power + power), power)
+        return State(s.t + h, u, v, acc, a, lam, s.dissipated + 0.5 * h * (s.damping_power + power), power)
 
     def advance(self, s, h, depth=0):
-        """A step of h, halved (up to three times) where Newton fails."""
+        """A step of h, halved (up to three times) where Newton fails.
+
+        Run loops of steps inside `ancf.solvers.single_thread_blas()` (as `ancf.simulate`
+        does): a multi-threaded BLAS waiting beside the kernels' OpenMP threads slows both.
+        """
         try:
             return self.step(s, h)
         except SimulationError as err:

@@ -14,7 +14,10 @@ import sys
 import time
 from pathlib import Path
 
-TEMPLATES = {"plate_kernels.pyx": "plate_kernels.pyx.jinja", "__init__.py": "init.py.jinja"}
+# Output file: (template, the spec's group of kernels it renders; None: all of them).
+TEMPLATES = {"plate_kernels.pyx": ("plate_kernels.pyx.jinja", "kernels"),
+             "multibody_kernels.pyx": ("multibody_kernels.pyx.jinja", "multibody"),
+             "__init__.py": ("init.py.jinja", None)}
 OPTIONS_FILE = "formulation.json"
 MAX_GAUSS = 10
 # Component pairs (c, cc), c <= cc, of the symmetric tangent that the element loop computes.
@@ -60,7 +63,11 @@ def derive_spec(root, options, log=print):
     cache = Path(root) / ".ancf-cache" / f"spec-{_cache_key(root, options)}.json"
     if cache.is_file():
         return json.loads(cache.read_text())
-    from ancf.derive.kernels import plate_spec
+    try:
+        from ancf.derive.kernels import plate_spec
+    except ImportError as err:
+        raise GenerateError(f"deriving the kernels needs SymPy and Jinja2 ({err}): "
+                            "pip install 'ancf[derive]'") from None
     t0 = time.perf_counter()
     spec = plate_spec(options)
     log(f"derived the plate kernels in {time.perf_counter() - t0:.1f} s")
@@ -71,7 +78,10 @@ def derive_spec(root, options, log=print):
 
 @functools.lru_cache(maxsize=None)
 def _environment(template_dir):
-    import jinja2
+    try:
+        import jinja2
+    except ImportError:
+        raise GenerateError("rendering the kernels needs Jinja2: pip install 'ancf[derive]'") from None
     return jinja2.Environment(loader=jinja2.FileSystemLoader(template_dir),
                               undefined=jinja2.StrictUndefined, trim_blocks=True,
                               lstrip_blocks=True, keep_trailing_newline=True)
@@ -83,13 +93,16 @@ def render(root, options=None, log=print):
     options = dict(read_options(root) if options is None else options)
     spec = derive_spec(root, options, log)
     env = _environment(str(root / "templates"))
-    ops = {name: k["ops"] for name, k in spec["kernels"].items()}
+    groups = ("kernels", "multibody")
+    ops_of = {g: {name: k["ops"] for name, k in spec[g].items()} for g in groups}
+    ops = {name: n for g in groups for name, n in ops_of[g].items()}
     files = {}
-    for out, template in TEMPLATES.items():
+    for out, (template, group) in TEMPLATES.items():
         sources = [(root / "templates" / n).read_bytes() for n in (template, "macros.jinja")]
         digest = hashlib.sha256(b"".join(sources) + json.dumps(spec, sort_keys=True).encode()).hexdigest()
         files[out] = env.get_template(template).render(
-            template=template, digest=digest, ops=ops, max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **spec)
+            template=template, digest=digest, ops=ops_of[group] if group else ops,
+            max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **spec)
     files[OPTIONS_FILE] = json.dumps({"options": options, "operations": ops}, indent=2, sort_keys=True) + "\n"
     return files
 

@@ -21,6 +21,17 @@ FIXED_TYPES = {"clamped": {"p1": (0, 1, 2, 3), "p2": (0, 1, 2, 3)},
                "simply-supported": {"p1": (0, 2), "p2": (0, 1)}}
 
 
+@dataclass
+class Residual:
+    """What a system gives the integrator at one Newton iterate."""
+    r: np.ndarray            # M q̈ + f(q, v) + Φ_qᵀ λ
+    phi: np.ndarray          # constraint values Φ(q)
+    A: object                # β′ M + γ′ C + K (+ constraint Hessian term), sparse, or None
+    J: object                # Φ_q, sparse, or None when there are no constraints
+    scale: float             # force scale of the residual test
+    power: float             # damping power Q_dᵀ v
+
+
 @dataclass(frozen=True)
 class DampingModel:
     model: str = "none"
@@ -172,15 +183,56 @@ class PlateModel:
                 return self.assembler.vector(Q), None
             dfdv = ((d.alpha1 + d.alpha2 * speed)[:, None, None] * np.eye(3)
                     + d.alpha2 * speed[:, None, None] * unit[:, :, None] * unit[:, None, :])
-            J = np.einsum("ai,eab,bj->eij", self._sbar, dfdv, self._sbar) / area
+            J = (self._sbar.T @ dfdv @ self._sbar) / area
         else:
             Mv = ve @ self.element_mass                             # symmetric mass
             Q = (d.beta1 + d.beta2 * speed)[:, None] * Mv
             if not jacobian:
                 return self.assembler.vector(Q), None
             J = ((d.beta1 + d.beta2 * speed)[:, None, None] * self.element_mass
-                 + d.beta2 * np.einsum("ei,ea,aj->eij", Mv, unit, self._sbar) / area)
+                 + d.beta2 * Mv[:, :, None] * (unit @ self._sbar)[:, None, :] / area)
         return self.assembler.vector(Q), self.assembler.matrix(J)
+
+    # ------------------------------------------------------------------ as a dynamic system
+    m = 0                     # no constraints: boundary conditions are eliminated
+
+    @property
+    def length(self):
+        return max(self.mesh.a, self.mesh.b)
+
+    @property
+    def symmetric(self):
+        return self.damping.model != "quadratic-mass"
+
+    def q0(self):
+        return self.u0()
+
+    def residual(self, u, v, acc, lam, bp, gp, tangent=True):
+        """Residual of M q̈ + Q_e(u) + Q_d(v) − F and its Newton matrix β′M + γ′C + K."""
+        if tangent:
+            Q, K = self.internal_force_tangent(u)
+        else:
+            Q, K = self.internal_force(u), None
+        Qd, C = self.damping_force(v, jacobian=tangent)
+        Macc = self.M @ acc
+        A = None
+        if tangent:
+            A = bp * self.M + K if C is None else bp * self.M + gp * C + K
+        scale = max(float(np.linalg.norm(self.F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
+        return Residual(Macc + Q + Qd - self.F, np.zeros(0), A, None, scale, float(Qd @ v))
+
+    def damping_power(self, v):
+        return float(self.damping_force(v, jacobian=False)[0] @ v)
+
+    def initial_acceleration(self, u, v):
+        from ancf.solvers import factorize
+        Qd, _ = self.damping_force(v, jacobian=False)
+        acc = factorize(self.M)(self.F - self.internal_force(u) - Qd)
+        return acc, np.zeros(0), float(Qd @ v)
+
+    def energies(self, u, v):
+        return {"kinetic": 0.5 * float(v @ (self.M @ v)), "strain": self.strain_energy(u),
+                "external": -float(self.F @ (u - self.u0()))}
 
     # ------------------------------------------------------------------ output helpers
     def point_matrix(self, points):

@@ -1,4 +1,5 @@
-"""What a run leaves in its folder: summary.json, points.csv, energies.csv, VTK, a PNG plot.
+"""What a run leaves in its folder: summary.json, points.csv, energies.csv, bodies.csv (with
+rigid bodies), VTK, a PNG plot.
 
 Rows are flushed as they are recorded, so a run that stops early leaves readable files.
 """
@@ -17,6 +18,15 @@ def point_records(model, points, x):
     ref = (P @ model.x0).reshape(-1, 3)
     return [{"p": [float(p1), float(p2)], "position": pos[i].tolist(), "displacement": (pos[i] - ref[i]).tolist()}
             for i, (p1, p2) in enumerate(points)]
+
+
+def body_records(model, q):
+    """The summary's "bodies": centre of mass and its displacement (none for a bare plate)."""
+    if not getattr(model, "bodies", None):
+        return []
+    pos = model.body_positions(q)
+    return [{"mass": b.mass, "joint": b.joint, "attach": list(b.attach), "position": pos[k].tolist(),
+             "displacement": (pos[k] - np.asarray(b.position)).tolist()} for k, b in enumerate(model.bodies)]
 
 
 def write_summary(out, summary):
@@ -69,6 +79,11 @@ class Recorder:
         self._energies = csv.writer(self._ef)
         self._energies.writerow(["t", "kinetic", "strain", "external", "dissipated", "total"])
         self.vtk = VTKSeries(self.out, model) if vtk_every else None
+        self._bodies = bool(getattr(model, "bodies", None))
+        if self._bodies:
+            self._bf = open(self.out / "bodies.csv", "w", newline="")
+            self._body_rows = csv.writer(self._bf)
+            self._body_rows.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"])
         self.vtk_every = vtk_every
         self.times, self.positions = [], []
         self.count = 0
@@ -83,6 +98,9 @@ class Recorder:
                                                 ("kinetic", "strain", "external", "dissipated", "total")])
         self._pf.flush()
         self._ef.flush()
+        if self._bodies:
+            self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in self.model.body_positions(u).ravel()])
+            self._bf.flush()
         if self.vtk and self.count % self.vtk_every == 0:
             self.vtk.write(t, x)
         self.count += 1
@@ -90,6 +108,8 @@ class Recorder:
     def close(self):
         self._pf.close()
         self._ef.close()
+        if self._bodies:
+            self._bf.close()
 
     def plot(self, title=""):
         """displacements.png: the output points' displacements against time."""

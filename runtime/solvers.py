@@ -24,10 +24,10 @@ BAND_FLOPS_LIMIT = 1e10  # banded Cholesky while n·(bandwidth+1)² stays below 
 class DirectSolver:
     """Factorises a sequence of matrices of one sparsity pattern.
 
-    Symmetric systems: dense Cholesky when small; banded Cholesky (natural or reverse
+    Small systems: dense Cholesky (symmetric) or LU. Larger symmetric ones: banded Cholesky (natural or reverse
     Cuthill–McKee order, whichever band is narrower, worked out once per pattern) when the
     band is narrow; SciPy's SuperLU otherwise, and whenever Cholesky finds the matrix not
-    positive definite. Unsymmetric systems: SuperLU.
+    positive definite. Larger unsymmetric ones (constraints, quadratic-mass damping): SuperLU.
     """
 
     def __init__(self, symmetric=True):
@@ -55,13 +55,17 @@ class DirectSolver:
     def factorize(self, A):
         A = A.tocsr()
         n = A.shape[0]
-        if self.symmetric and n <= DENSE_LIMIT:
-            try:
-                c = sla.cho_factor(A.toarray(), check_finite=False)
-                return lambda b: sla.cho_solve(c, b, check_finite=False)
-            except np.linalg.LinAlgError:
-                pass
-        elif self.symmetric:
+        if n <= DENSE_LIMIT:
+            D = A.toarray()
+            if self.symmetric:
+                try:
+                    c = sla.cho_factor(D, check_finite=False)
+                    return lambda b: sla.cho_solve(c, b, check_finite=False)
+                except np.linalg.LinAlgError:
+                    pass
+            f = sla.lu_factor(D, check_finite=False)
+            return lambda b: sla.lu_solve(f, b, check_finite=False)
+        if self.symmetric:
             A.sort_indices()
             same = (self._pattern is not None and np.array_equal(self._pattern[0], A.indptr)
                     and np.array_equal(self._pattern[1], A.indices))

@@ -88,6 +88,20 @@ def test_a_diverging_run_says_where_and_keeps_its_output(tmp_path, capsys):
     assert rows[0][0] == "t" and rows[1][0] == "0"
 
 
-def test_rigid_bodies_are_refused_clearly_until_joints_exist(tmp_path, capsys):
-    assert main(["run", "loaded_plate", "--out", str(tmp_path / "o"), "--quiet"]) == 1
-    assert "[[body]]: rigid bodies attached through joints are not available" in capsys.readouterr().err
+def test_loaded_plate_runs_with_its_weight(tmp_path):
+    path = tmp_path / "loaded.toml"
+    path.write_text(open(load_case("loaded_plate").source).read().replace("t_end = 2.0", "t_end = 0.2"))
+    out = tmp_path / "o"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    (body,) = s["bodies"]
+    assert s["status"] == "ok" and body["joint"] == "fixed" and body["displacement"][2] < -0.05
+    rows = list(csv.reader(open(out / "bodies.csv")))
+    assert rows[0] == ["t", "x1", "y1", "z1"] and len(rows) == 102
+    e = s["energies"]
+    assert e["dissipated"] > 0 and abs(e["total"]) < 1e-3 * e["strain"]
+
+
+def test_static_and_modes_refuse_bodies_clearly(tmp_path, capsys):
+    assert main(["static", "loaded_plate", "--out", str(tmp_path / "o"), "--quiet"]) == 1
+    assert "[[body]]: `ancf static` works on the plate alone" in capsys.readouterr().err

@@ -1,0 +1,64 @@
+"""Rigid bodies in Euler parameters, and the joints that attach them to the plate (sect. 3).
+
+A body's coordinates are its centre of mass r_j and Euler parameters p (with pᵀp = 1).
+The plate side of a joint enters through its position r_i and slopes τ1, τ2 at the
+attachment point; its frame A_i is Gram–Schmidt on the slopes, exactly (the paper
+approximates A_i ≈ [τ1 τ2 τ3] only to differentiate it; here SymPy differentiates the
+exact frame).
+"""
+import sympy as sp
+
+
+def rotation(p):
+    """A(p) of unit Euler parameters p = (e0, e1, e2, e3), body to global."""
+    e0, e1, e2, e3 = p
+    return sp.Matrix([
+        [e0**2 + e1**2 - e2**2 - e3**2, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)],
+        [2 * (e1 * e2 + e0 * e3), e0**2 - e1**2 + e2**2 - e3**2, 2 * (e2 * e3 - e0 * e1)],
+        [2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), e0**2 - e1**2 - e2**2 + e3**2]])
+
+
+def body_G(p):
+    """G(p): the body-frame angular velocity is ω' = 2 G ṗ."""
+    e0, e1, e2, e3 = p
+    return sp.Matrix([[-e1, e0, e3, -e2], [-e2, -e3, e0, e1], [-e3, e2, -e1, e0]])
+
+
+def rotational_inertia_force(p, pd, pdd, J):
+    """d/dt ∂T/∂ṗ − ∂T/∂p of T = ½ ω'ᵀ J ω' (J principal, body frame), by Lagrange."""
+    T = rotational_kinetic_energy(p, pd, J)
+    dT_dpd = [sp.diff(T, v) for v in pd]
+    # d/dt of a function of (p, ṗ): chain rule with ṗ and p̈.
+    ddt = [sum(sp.diff(f, p[k]) * pd[k] + sp.diff(f, pd[k]) * pdd[k] for k in range(4)) for f in dT_dpd]
+    return [ddt[i] - sp.diff(T, p[i]) for i in range(4)]
+
+
+def rotational_kinetic_energy(p, pd, J):
+    """½ ω'ᵀ J ω' with ω' = 2 G(p) ṗ."""
+    w = 2 * body_G(p) * sp.Matrix(pd)
+    return sp.Rational(1, 2) * sum(J[k] * w[k] ** 2 for k in range(3))
+
+
+def plate_frame(t1, t2):
+    """A_i = [τ1*, τ2*, τ3*] normalised, τ2* = τ2 − (τ1ᵀτ2/τ1ᵀτ1) τ1, τ3* = τ1 × τ2."""
+    a = t1 / sp.sqrt(t1.dot(t1))
+    s = t2 - t1.dot(t2) / t1.dot(t1) * t1
+    b = s / sp.sqrt(s.dot(s))
+    return sp.Matrix.hstack(a, b, a.cross(b))
+
+
+def joint_constraints(ri, t1, t2, rj, p, offset, c1, c2, axis):
+    """The eight joint rows: closure f1 (3), orientation f2 (3, eq. 27) and revolute (2).
+
+    f1 = r_i + A_i r_ij − r_j; f2 = the axial vector of A_i A_jᵀ (A_ij = I);
+    revolute: c_kᵀ (A_iᵀ A_j) a = 0, k = 1, 2, with c1, c2 ⊥ a in the plate frame.
+    Fixed = f1 + f2, spherical = f1, revolute = f1 + the revolute pair.
+    """
+    Ai = plate_frame(t1, t2)
+    Aj = rotation(p)
+    f1 = ri + Ai * offset - rj
+    P = Ai * Aj.T
+    f2 = [(P[2, 1] - P[1, 2]) / 2, (P[0, 2] - P[2, 0]) / 2, (P[1, 0] - P[0, 1]) / 2]
+    R = Ai.T * Aj
+    rev = [c1.dot(R * axis), c2.dot(R * axis)]
+    return list(f1) + f2 + rev

@@ -1,0 +1,247 @@
+"""The plate with rigid bodies attached through joints (Yoo et al. 2004, section 3).
+
+Coordinates q = (plate unknowns, then per body its centre of mass r_j and Euler
+parameters p); constraints: each joint's rows (closure f1, orientation f2 of eq. 27, or a
+revolute pair) and each body's pᵀp = 1. Body terms and joint Jacobians come from the
+generated multibody kernels; the joint's second-derivative term Σ λ_k ∂²Φ_k/∂x² of the
+Newton matrix is a central difference of that exact Jacobian (16 variables per joint).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sps
+
+from ancf.element import shape_functions
+from ancf.generated import multibody_kernels as mk
+from ancf.model import Residual
+
+JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (0, 1, 2), "revolute": (0, 1, 2, 6, 7)}
+
+
+@dataclass
+class RigidBody:
+    mass: float
+    inertia: tuple            # principal moments about the centre of mass (body frame)
+    position: tuple           # initial centre of mass
+    attach: tuple             # (p1, p2) on the plate
+    joint: str = "fixed"
+    offset: tuple = (0.0, 0.0, 0.0)   # r_ij: centre of mass from the attachment point, plate frame
+    axis: tuple = (0.0, 1.0, 0.0)     # revolute axis, plate frame
+
+
+def _perpendicular_pair(axis):
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    trial = np.eye(3)[np.argmin(np.abs(a))]
+    c1 = np.cross(a, trial)
+    c1 /= np.linalg.norm(c1)
+    return c1, np.cross(a, c1)
+
+
+class Mechanism:
+    """A PlateModel plus rigid bodies, each attached to the plate by one joint."""
+
+    def __init__(self, plate, bodies):
+        self.plate, self.bodies = plate, list(bodies)
+        self.np = plate.n
+        self.n = plate.n + 7 * len(self.bodies)
+        self.symmetric = False
+        self.length = plate.length
+        mesh = plate.mesh
+        self._joints = []
+        row = 0
+        for k, b in enumerate(self.bodies):
+            if b.joint not in JOINT_ROWS:
+                raise ValueError(f"joint {b.joint!r}: expected one of {', '.join(JOINT_ROWS)}")
+            e, l1, l2 = mesh.locate(*b.attach)
+            B = np.vstack([np.kron(shape_functions(l1, l2, mesh.da, mesh.db, o), np.eye(3))
+                           for o in ((0, 0), (1, 0), (0, 1))])                        # (9, 48)
+            c1, c2 = _perpendicular_pair(b.axis)
+            c = np.concatenate([b.offset, c1, c2, np.asarray(b.axis, float) / np.linalg.norm(b.axis)])
+            rows = np.array(JOINT_ROWS[b.joint])
+            j = {"body": k, "dofs": mesh.dofs[e], "red": plate.reduced[mesh.dofs[e]],
+                 "B": B, "c": c, "rows": rows, "at": row + np.arange(len(rows))}
+            cols, j["T"] = self._joint_columns(j)
+            j["keep"] = np.flatnonzero(cols >= 0)
+            j["cols"] = cols[j["keep"]]
+            self._joints.append(j)
+            row += len(rows)
+        self._norm_rows = row + np.arange(len(self.bodies))
+        self.m = row + len(self.bodies)
+        self._patterns()
+
+    def _patterns(self):
+        """Row and column indices of Φ_q, of the constraint Hessian and of the body blocks,
+        fixed for the run: each Newton iterate only fills values."""
+        Ji, Jj, Hi, Hj = [], [], [], []
+        for j in self._joints:
+            Ji.append(np.repeat(j["at"], len(j["cols"])))
+            Jj.append(np.tile(j["cols"], len(j["at"])))
+            Hi.append(np.repeat(j["cols"], len(j["cols"])))
+            Hj.append(np.tile(j["cols"], len(j["cols"])))
+        Ai, Aj = [], []
+        for k in range(len(self.bodies)):
+            rs, ps = self.body_slice(k)
+            pidx = np.arange(ps.start, ps.stop)
+            Ji.append(np.repeat(self._norm_rows[k], 4))
+            Jj.append(pidx)
+            Hi.append(pidx)
+            Hj.append(pidx)
+            Ai += [np.arange(rs.start, rs.stop), np.repeat(pidx, 4)]
+            Aj += [np.arange(rs.start, rs.stop), np.tile(pidx, 4)]
+        cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)  # noqa: E731
+        self._J_pattern = (cat(Ji), cat(Jj))
+        self._H_pattern = (cat(Hi + Ai), cat(Hj + Aj))
+
+    @classmethod
+    def from_case(cls, case, plate=None):
+        from ancf.model import PlateModel
+        plate = plate or PlateModel.from_case(case)
+        bodies = []
+        for b in case.bodies:
+            base = plate.point_matrix([b.attach]) @ plate.x0
+            bodies.append(RigidBody(b.mass, tuple(b.inertia), tuple(base + np.asarray(b.com_offset)),
+                                    tuple(b.attach), b.joint, tuple(b.com_offset), tuple(b.axis or (0, 1, 0))))
+        return cls(plate, bodies)
+
+    # ------------------------------------------------------------------ coordinates
+    def body_slice(self, k):
+        s = self.np + 7 * k
+        return slice(s, s + 3), slice(s + 3, s + 7)
+
+    def q0(self):
+        q = [self.plate.u0()]
+        for b in self.bodies:
+            q += [np.asarray(b.position, float), np.array([1.0, 0.0, 0.0, 0.0])]
+        return np.concatenate(q)
+
+    def full(self, q):
+        return self.plate.full(q[:self.np])
+
+    def body_positions(self, q):
+        return np.array([q[self.body_slice(k)[0]] for k in range(len(self.bodies))])
+
+    # ------------------------------------------------------------------ the equations
+    def _joint_x(self, j, q):
+        x_el = self.plate.full(q[:self.np])[j["dofs"]]
+        r, p = self.body_slice(j["body"])
+        return np.concatenate([j["B"] @ x_el, q[r], q[p]])
+
+    def _joint_eval(self, j, x):
+        phi, Jx = np.empty(8), np.empty((8, 16))
+        mk.joint(x, j["c"], phi, Jx)
+        return phi[j["rows"]], Jx[j["rows"]]
+
+    def _joint_columns(self, j):
+        """Columns of q that x depends on (−1: a coordinate fixed by a boundary condition),
+        and the linear map T (16 × 55) from (element coordinates, body coordinates) to x."""
+        r, p = self.body_slice(j["body"])
+        cols = np.concatenate([j["red"], np.arange(r.start, p.stop)])
+        T = np.zeros((16, 55))
+        T[:9, :48] = j["B"]
+        T[9:, 48:] = np.eye(7)
+        return cols, T
+
+    def constraints(self, q, lam=None, hessian=False):
+        """Φ(q), Φ_q (sparse) and, with hessian, the values of Σ λ_k ∂²Φ_k/∂q² on its pattern."""
+        phi = np.empty(self.m)
+        Jv, Hv = [], []
+        for j in self._joints:
+            x = self._joint_x(j, q)
+            f, Jx = self._joint_eval(j, x)
+            phi[j["at"]] = f
+            Jv.append((Jx @ j["T"])[:, j["keep"]].ravel())
+            if hessian:
+                lj = lam[j["at"]]
+                h = 1e-7 * max(1.0, float(np.abs(x).max()))
+                Hx = np.empty((16, 16))
+                for k in range(16):
+                    d = np.zeros(16)
+                    d[k] = h
+                    Hx[:, k] = (self._joint_eval(j, x + d)[1].T @ lj - self._joint_eval(j, x - d)[1].T @ lj) / (2 * h)
+                Hq = j["T"].T @ (0.5 * (Hx + Hx.T)) @ j["T"]
+                Hv.append(Hq[np.ix_(j["keep"], j["keep"])].ravel())
+        for k, row in enumerate(self._norm_rows):
+            p = q[self.body_slice(k)[1]]
+            phi[row] = p @ p - 1.0
+            Jv.append(2 * p)
+            if hessian:
+                Hv.append(np.full(4, 2 * lam[row]))
+        J = sps.csr_matrix((np.concatenate(Jv), self._J_pattern), shape=(self.m, self.n))
+        return phi, J, (np.concatenate(Hv) if hessian else None)
+
+    def _bodies(self, q, v, acc, bp, gp, tangent):
+        """Body residual rows (Newton–Euler in Euler parameters) and their Newton block values."""
+        r = np.zeros(self.n)
+        values = []
+        g = self.plate.gravity
+        F, Fq, Fv, Fa = np.empty(4), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+        for k, b in enumerate(self.bodies):
+            rs, ps = self.body_slice(k)
+            r[rs] = b.mass * (acc[rs] - g)
+            mk.body_inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+            r[ps] = F
+            if tangent:
+                values += [np.full(3, bp * b.mass), (Fq + gp * Fv + bp * Fa).ravel()]
+        return r, (np.concatenate(values) if values else np.zeros(0))
+
+    def residual(self, q, v, acc, lam, bp, gp, tangent=True):
+        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, bp, gp, tangent)
+        r, body_values = self._bodies(q, v, acc, bp, gp, tangent)
+        phi, J, H = self.constraints(q, lam, hessian=tangent)
+        r[:self.np] += plate.r
+        r += J.T @ lam
+        A = None
+        if tangent:
+            P = plate.A.tocsr()
+            indptr = np.concatenate([P.indptr, np.full(self.n - self.np, P.indptr[-1])])
+            A = (sps.csr_matrix((P.data, P.indices, indptr), shape=(self.n, self.n))
+                 + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern), shape=(self.n, self.n)))
+        weights = [b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
+        return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power)
+
+    def damping_power(self, v):
+        return self.plate.damping_power(v[:self.np])
+
+    def initial_acceleration(self, q, v):
+        """q̈ and λ from [M Φ_qᵀ; Φ_q 0] [q̈; λ] = [−f(q, v); −(Φ_q q̇)_q q̇]."""
+        from ancf.solvers import DirectSolver
+        zero_m = np.zeros(self.m)
+        res0 = self.residual(q, v, np.zeros(self.n), zero_m, 1.0, 0.0, tangent=True)
+        # With bp = 1 and gp = 0 the Newton matrix is M + K + H; M alone is its part linear
+        # in q̈, found from a second evaluation at unit accelerations column by column is
+        # wasteful, so take K and H out instead: K from bp = 0.
+        resK = self.residual(q, v, np.zeros(self.n), zero_m, 0.0, 0.0, tangent=True)
+        M = (res0.A - resK.A).tocsr()
+        _, J, _ = self.constraints(q)
+        gamma = np.zeros(self.m)
+        if np.any(v):
+            h = 1e-7 * max(1.0, float(np.abs(q).max())) / max(float(np.abs(v).max()), 1e-300)
+            gamma = ((self.constraints(q + h * v)[1] - self.constraints(q - h * v)[1]) @ v) / (2 * h)
+        K = sps.bmat([[M, J.T], [J, None]], format="csr")
+        sol = DirectSolver(symmetric=False).factorize(K)(np.concatenate([-res0.r, -gamma]))
+        return sol[:self.n], sol[self.n:], res0.power
+
+    def energies(self, q, v):
+        e = self.plate.energies(q[:self.np], v[:self.np])
+        A = np.empty((3, 3))
+        g = self.plate.gravity
+        for k, b in enumerate(self.bodies):
+            rs, ps = self.body_slice(k)
+            rot = mk.body_frame(q[ps].copy(), v[ps].copy(), np.asarray(b.inertia, float), A)
+            e["kinetic"] += 0.5 * b.mass * float(v[rs] @ v[rs]) + rot
+            e["external"] -= b.mass * float(g @ (q[rs] - np.asarray(b.position)))
+        return e
+
+    # ------------------------------------------------------------------ output helpers
+    @property
+    def x0(self):
+        return self.plate.x0
+
+    def point_matrix(self, points):
+        return self.plate.point_matrix(points)
+
+    def surface_grid(self, per_element=4):
+        return self.plate.surface_grid(per_element)
+
+    def strain_energy(self, q):
+        return self.plate.strain_energy(q[:self.np])
