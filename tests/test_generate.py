@@ -10,13 +10,14 @@ import numpy as np
 import pytest
 
 from ancf import generate as gen
-from ancf.generated import plate_kernels
+from ancf.generated import multibody_kernels, plate_kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 # Operation counts after CSE (DESIGN.md section 3): a regression in the derivation or the
 # CSE makes a kernel dearer and fails here. Lower counts are welcome: update the budget.
 BUDGET = {"energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259,
-          "strain_curvature": 64, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13}
+          "strain_curvature": 64, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13,
+          "body_inertia": 836, "body_frame": 78, "joint": 1995}
 
 
 def checkout(tmp_path):
@@ -53,17 +54,17 @@ def test_every_generated_file_is_stamped():
         head = (ROOT / "generated" / name).read_text().splitlines()[:6]
         text = "\n".join(head)
         assert "generated — do not edit" in text and "template: " in text
-        assert "inputs: sha256 " in text and "operations: energy_density=" in text
+        assert "inputs: sha256 " in text and "# operations: " in text
 
 
 def test_operation_counts_stay_within_budget():
-    ops = plate_kernels.OPERATIONS
+    ops = {**plate_kernels.OPERATIONS, **multibody_kernels.OPERATIONS}
     assert ops == json.loads((ROOT / "generated" / gen.OPTIONS_FILE).read_text())["operations"]
     for name, budget in BUDGET.items():
         assert ops[name] <= budget, f"{name}: {ops[name]} operations, budget {budget}"
     # The paper's |n|³ costs one sqrt at most per kernel that needs it, and no pow().
-    source = (ROOT / "generated" / "plate_kernels.pyx").read_text()
-    assert "pow(" not in source
+    for name in ("plate_kernels.pyx", "multibody_kernels.pyx"):
+        assert "pow(" not in (ROOT / "generated" / name).read_text()
 
 
 def test_unit_normal_option_regenerates_a_working_kernel(tmp_path):
