@@ -1,6 +1,7 @@
 """Freshness of generated/, operation counts, and regeneration with another formulation."""
 import importlib.util
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -20,16 +21,24 @@ BUDGET = {"energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259,
           "body_inertia": 836, "body_frame": 78, "joint": 1995}
 
 
-def checkout(tmp_path):
+@pytest.fixture(scope="module")
+def spec_cache(tmp_path_factory):
+    """The derivation's cache, filled once for this module's checkouts."""
+    return tmp_path_factory.mktemp("cache")
+
+
+def checkout(tmp_path, cache=None):
     """A copy of what generation reads and writes, outside the repository."""
     for name in ("derive", "templates", "generated"):
         shutil.copytree(ROOT / name, tmp_path / name,
                         ignore=shutil.ignore_patterns("*.so", "*.c", "__pycache__"))
+    if cache is not None:
+        (tmp_path / ".ancf-cache").symlink_to(cache, target_is_directory=True)
     return tmp_path
 
 
-def test_regeneration_reproduces_generated_byte_for_byte(tmp_path):
-    root = checkout(tmp_path)
+def test_regeneration_reproduces_generated_byte_for_byte(tmp_path, spec_cache):
+    root = checkout(tmp_path, spec_cache)
     for f in (root / "generated").iterdir():
         f.unlink()
     (root / "generated" / gen.OPTIONS_FILE).write_text((ROOT / "generated" / gen.OPTIONS_FILE).read_text())
@@ -38,8 +47,8 @@ def test_regeneration_reproduces_generated_byte_for_byte(tmp_path):
         assert (root / "generated" / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
 
 
-def test_check_reports_a_stale_file_with_a_diff(tmp_path):
-    root = checkout(tmp_path)
+def test_check_reports_a_stale_file_with_a_diff(tmp_path, spec_cache):
+    root = checkout(tmp_path, spec_cache)
     template = root / "templates" / "plate_kernels.pyx.jinja"
     template.write_text(template.read_text() + "# a change\n")
     lines = []
@@ -74,7 +83,8 @@ def test_unit_normal_option_regenerates_a_working_kernel(tmp_path):
     assert json.loads((root / "generated" / gen.OPTIONS_FILE).read_text())["options"] == {
         "curvature_normalization": "unit"}
     done = subprocess.run([sys.executable, "setup.py", "-q", "build_ext", "--build-lib", "lib"],
-                          cwd=root, capture_output=True, text=True)
+                          cwd=root, capture_output=True, text=True,
+                          env={**os.environ, "ANCF_EXTENSIONS": "plate_kernels"})
     assert done.returncode == 0, done.stderr[-2000:]
     path = next((root / "lib").rglob("plate_kernels*.so"))
     spec = importlib.util.spec_from_file_location("plate_kernels", path)
