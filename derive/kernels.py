@@ -5,7 +5,7 @@ input hash stamped on each generated file can be taken over its JSON form.
 """
 import sympy as sp
 
-from . import energy, hermite, mass, rigid, strain
+from . import damping, energy, hermite, mass, rigid, strain
 from .printer import KernelPrinter, flop_count
 
 DEFAULT_OPTIONS = {"curvature_normalization": "cubed"}
@@ -144,4 +144,13 @@ def plate_spec(options=None):
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
         "kernels": {k["name"]: k for k in kernels},
         "multibody": {k["name"]: k for k in body_kernels() + [joint_kernel()]},
+        # Exact rationals of the damping model's auxiliary problem (sect. 4.1).
+        "constants": {"mass_coefficient": _fraction(damping.mass_coefficient()),
+                      "cubic_coefficient": _fraction(damping.cubic_coefficient()),
+                      "drag_ratio": _fraction(damping.drag_ratio())},
     }
+
+
+def _fraction(r):
+    r = sp.Rational(r)
+    return [int(r.p), int(r.q)]

@@ -22,22 +22,78 @@ def _cases(args):
     return 0
 
 
+def mesh_option(text):
+    """N1xN2 (e.g. 6x2) as (n1, n2)."""
+    try:
+        n1, n2 = (int(v) for v in text.lower().split("x"))
+        if n1 >= 1 and n2 >= 1:
+            return n1, n2
+    except ValueError:
+        pass
+    raise argparse.ArgumentTypeError(f"{text!r}: expected N1xN2 with integers >= 1, e.g. 6x2")
+
+
 def _simulation(command):
     def run(args):
-        from ancf.case import CaseError, load_case
+        import dataclasses
+
+        from ancf.case import CaseError, Mesh, load_case
         from ancf.commands import COMMANDS, SimulationError
         try:
             case = load_case(args.case)
         except CaseError as err:
             print(f"ancf {command}: {err}", file=sys.stderr)
             return 2
+        if getattr(args, "mesh", None):
+            case = dataclasses.replace(case, mesh=Mesh(*args.mesh))
+        extra = {"meshes": args.meshes} if command == "convergence" else {}
         try:
-            COMMANDS[command](case, args.out, progress=not args.quiet)
+            COMMANDS[command](case, args.out, progress=not args.quiet, **extra)
         except (CaseError, SimulationError) as err:
             print(f"ancf {command}: {err}", file=sys.stderr)
             return 1
         return 0
     return run
+
+
+def _fit_damping(args):
+    import csv
+
+    import numpy as np
+
+    from ancf.identify import drag_coefficients, fit_damping, peaks
+    try:
+        with open(args.csv, newline="") as fh:
+            rows = list(csv.reader(fh))
+        header = rows[0]
+        if "t" not in header or args.column not in header:
+            raise ValueError(f"{args.csv}: needs columns 't' and {args.column!r}; it has {', '.join(header)}")
+        data = np.array(rows[1:], dtype=float)
+        t, z = data[:, header.index("t")], data[:, header.index(args.column)]
+        tp, A = peaks(t, z)
+        omega0 = args.omega0 or (np.pi / np.mean(np.diff(tp)) if len(tp) > 2 else 0.0)
+        fit = fit_damping(tp, A, omega0)
+    except (OSError, ValueError) as err:
+        print(f"ancf fit-damping: {err}", file=sys.stderr)
+        return 2
+    print(f"{len(tp)} peaks, omega0 = {fit.omega0:.6g} rad/s, A0 = {fit.A0:.6g}")
+    print(f"beta1 = {fit.beta1:.6g} 1/s, beta2 = {fit.beta2:.6g} 1/m (rms misfit {fit.rms:.3g})")
+    if args.mu:
+        a1, a2 = drag_coefficients(fit.beta1, fit.beta2, args.mu)
+        print(f"alpha1 = {a1:.6g} kg/(s m²), alpha2 = {a2:.6g} kg/m³ (mu = {args.mu:g} kg/m², eq. 36)")
+    return 0
+
+
+def _fit_modulus(args):
+    from ancf.identify import youngs_modulus
+    values = (args.frequency, args.length, args.thickness, args.density)
+    if min(values) <= 0:
+        print("ancf fit-modulus: --frequency, --length, --thickness and --density must be positive",
+              file=sys.stderr)
+        return 2
+    E = youngs_modulus(*values, mode=args.mode)
+    print(f"E = {E:.6g} Pa ({E / 1e9:.4g} GPa)")
+    return 0
 
 
 def parser():
@@ -50,7 +106,28 @@ def parser():
         s.add_argument("case", help="a bundled case name (see `ancf cases`) or a TOML file")
         s.add_argument("--out", default="out", help="output folder (default: out)")
         s.add_argument("--quiet", action="store_true", help="no progress bar")
+        s.add_argument("--mesh", type=mesh_option, help="override [mesh]: N1xN2, e.g. 8x2")
         s.set_defaults(func=_simulation(name))
+    s = sub.add_parser("convergence", help="run a case on several meshes and compare (the paper's study)")
+    s.add_argument("case", help="a bundled case name or a TOML file")
+    s.add_argument("--meshes", type=lambda t: [mesh_option(m) for m in t.split(",")],
+                   default=[(2, 2), (4, 2), (6, 2), (8, 2)], help="comma-separated, default 2x2,4x2,6x2,8x2")
+    s.add_argument("--out", default="out", help="output folder (default: out)")
+    s.add_argument("--quiet", action="store_true", help="no progress bars")
+    s.set_defaults(func=_simulation("convergence"))
+    f = sub.add_parser("fit-damping", help="β1, β2 (and the plate's α1, α2) from a decaying oscillation")
+    f.add_argument("csv", help="a CSV with a t column, e.g. a run's points.csv or measured data")
+    f.add_argument("--column", default="z1", help="the oscillating column (default z1)")
+    f.add_argument("--omega0", type=float, help="natural frequency, rad/s (default: from the peaks)")
+    f.add_argument("--mu", type=float, default=None, help="plate mass per area, kg/m² (gives α1, α2)")
+    f.set_defaults(func=_fit_damping)
+    e = sub.add_parser("fit-modulus", help="Young's modulus from a clamped strip's frequency (eq. 37)")
+    e.add_argument("--frequency", type=float, required=True, help="Hz")
+    e.add_argument("--length", type=float, required=True, help="m")
+    e.add_argument("--thickness", type=float, required=True, help="m")
+    e.add_argument("--density", type=float, required=True, help="kg/m³")
+    e.add_argument("--mode", type=int, default=1, choices=(1, 2))
+    e.set_defaults(func=_fit_modulus)
     g = sub.add_parser("generate", help="regenerate kernels from derive/ + templates/ and rebuild")
     g.add_argument("--check", action="store_true", help="exit 1 when generated/ is stale")
     g.add_argument("--curvature", choices=("cubed", "unit"),

@@ -138,4 +138,51 @@ def run(case, out="out", progress=True):
                     case.title or "", _base_summary(case, "run"))
 
 
-COMMANDS = {"run": run, "static": static, "modes": modes}
+def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2))):
+    """The case on each mesh (DIR/N1xN2/), compared in DIR/summary.json and DIR/convergence.png."""
+    import csv
+    import dataclasses
+
+    from ancf.case import Mesh
+    out = Path(out)
+    results, series = [], []
+    t0 = time.perf_counter()
+    for n1, n2 in meshes:
+        name = f"{n1}x{n2}"
+        if progress:
+            print(f"mesh {name}")
+        s = run(dataclasses.replace(case, mesh=Mesh(n1, n2)), out / name, progress)
+        results.append({"mesh": name, "points": s["points"], "bodies": s["bodies"],
+                        "steps": s["steps"], "wall_time_s": s["wall_time_s"]})
+        rows = list(csv.reader(open(out / name / "points.csv")))[1:]
+        series.append((name, np.array(rows, dtype=float)))
+    summary = _base_summary(case, "convergence")
+    summary.update(meshes=results, points=results[-1]["points"], wall_time_s=time.perf_counter() - t0)
+    _plot_convergence(out / "convergence.png", series, case.output.points[0] if case.output.points else None,
+                      case.title or "")
+    write_summary(out, summary)
+    return summary
+
+
+def _plot_convergence(path, series, point, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    if point is None:
+        return
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+    for name, data in series:
+        for c, ax in enumerate(axes):
+            ax.plot(data[:, 0], data[:, 1 + c], label=name)
+    for c, ax in enumerate(axes):
+        ax.set_ylabel(f"{'xyz'[c]} (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(f"{title}: point ({point[0]:g}, {point[1]:g}) on each mesh")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+COMMANDS = {"run": run, "static": static, "modes": modes, "convergence": convergence}

@@ -105,3 +105,36 @@ def test_loaded_plate_runs_with_its_weight(tmp_path):
 def test_static_and_modes_refuse_bodies_clearly(tmp_path, capsys):
     assert main(["static", "loaded_plate", "--out", str(tmp_path / "o"), "--quiet"]) == 1
     assert "[[body]]: `ancf static` works on the plate alone" in capsys.readouterr().err
+
+
+def test_convergence_runs_each_mesh_and_plots(tmp_path):
+    path = tmp_path / "short.toml"
+    path.write_text(open(load_case("free_plate").source).read().replace("t_end = 1.0", "t_end = 0.02"))
+    out = tmp_path / "c"
+    assert main(["convergence", str(path), "--meshes", "2x1,4x1", "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert [m["mesh"] for m in s["meshes"]] == ["2x1", "4x1"]
+    assert (out / "2x1" / "points.csv").is_file() and (out / "convergence.png").stat().st_size > 10_000
+    for m in s["meshes"]:
+        own = json.loads((out / m["mesh"] / "summary.json").read_text())
+        assert m["points"] == own["points"] and own["steps"] == 10
+
+
+def test_fit_commands(tmp_path, capsys):
+    from scipy.integrate import solve_ivp
+    w0, b1, b2 = 2 * np.pi * 2.0, 0.17, 0.85
+    t = np.linspace(0, 20, 20001)
+    sol = solve_ivp(lambda t, y: [y[1], -w0**2 * y[0] - b1 * y[1] - b2 * y[1] * abs(y[1])], (0, 20),
+                    [0.1, 0.0], t_eval=t, rtol=1e-10, atol=1e-12, method="DOP853")
+    path = tmp_path / "decay.csv"
+    np.savetxt(path, np.c_[sol.t, sol.y[0]], delimiter=",", header="t,z1", comments="")
+    assert main(["fit-damping", str(path), "--mu", "3.02"]) == 0
+    text = capsys.readouterr().out
+    beta1 = float(text.split("beta1 = ")[1].split()[0])
+    beta2 = float(text.split("beta2 = ")[1].split()[0])
+    assert abs(beta1 / b1 - 1) < 0.03 and abs(beta2 / b2 - 1) < 0.05 and "alpha2 = " in text
+    assert main(["fit-damping", str(path), "--column", "w"]) == 2
+    assert "needs columns 't' and 'w'" in capsys.readouterr().err
+    assert main(["fit-modulus", "--frequency", "2.02", "--length", "0.4", "--thickness", "4e-4",
+                 "--density", "7554"]) == 0
+    assert "(189 GPa)" in capsys.readouterr().out
