@@ -112,7 +112,8 @@ class Recorder:
             self._bf.close()
 
     def plot(self, title=""):
-        """displacements.png: the output points' displacements against time."""
+        """displacements.png (the points' displacements against time, as the paper's Fig. 9)
+        and trajectory.png (their paths in space, as Fig. 8)."""
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -132,5 +133,22 @@ class Recorder:
         fig.tight_layout()
         path = self.out / "displacements.png"
         fig.savefig(path, dpi=110)
+        plt.close(fig)
+        # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
+        pos = np.array(self.positions)
+        fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
+        for i, p in enumerate(self.points):
+            axes[0].plot(pos[:, i, 0], pos[:, i, 2], label=f"p = ({p[0]:g}, {p[1]:g})")
+            axes[1].plot(pos[:, i, 1], pos[:, i, 2])
+        for ax, (h, name) in zip(axes, (("x", "side view"), ("y", "front view"))):
+            ax.set_xlabel(f"{h} (m)")
+            ax.set_ylabel("z (m)")
+            ax.set_title(name)
+            ax.grid(True, alpha=0.3)
+        axes[0].set_aspect("equal", adjustable="datalim")
+        axes[0].legend(fontsize=8)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(self.out / "trajectory.png", dpi=110)
         plt.close(fig)
         return path

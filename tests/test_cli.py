@@ -29,7 +29,7 @@ def test_run_writes_the_summary_and_points_csv(free_plate_run):
     assert rows[0] == ["t", "x1", "y1", "z1"] and len(rows) == 502
     assert abs(float(rows[-1][0]) - 1.0) < 1e-12
     assert np.allclose([float(v) for v in rows[-1][1:]], point["position"], rtol=0, atol=1e-11)
-    assert (out / "displacements.png").stat().st_size > 10_000
+    assert (out / "displacements.png").stat().st_size > 10_000 and (out / "trajectory.png").is_file()
     assert (out / "plate.pvd").is_file() and len(list((out / "vtk").glob("*.vtu"))) == 51
 
 
