@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 549799fe442728c78623bcce2fa1c94d7e2e0a8c405bdf37952d801e2cff220c
+# inputs: sha256 ccef63d04064558cd0b71d0ab37111c071e93f821d6bbeadb28aa69f9437f899
 # operations: body_inertia=836, body_frame=78, joint=1995
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.

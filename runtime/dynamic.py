@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sps
 
-from ancf.solvers import DirectSolver, SimulationError
+from ancf.solvers import DENSE_LIMIT, DirectSolver, SimulationError
 
 METHODS = ("generalized-alpha", "hht-alpha")
 
@@ -99,8 +99,16 @@ class Integrator:
         return e
 
     def _matrix(self, res, s_c):
+        """The Newton matrix, with the constraint rows and columns scaled by s_c."""
         if res.J is None:
             return res.A
+        n, m = res.A.shape[0], res.J.shape[0]
+        if n + m <= DENSE_LIMIT:   # small: skip sparse block assembly, it is factorised dense
+            D = np.zeros((n + m, n + m))
+            D[:n, :n] = res.A.toarray()
+            Jd = s_c * res.J.toarray()
+            D[n:, :n], D[:n, n:] = Jd, Jd.T
+            return D
         return sps.bmat([[res.A, s_c * res.J.T], [s_c * res.J, None]], format="csr")
 
     def step(self, s, h):

@@ -3,6 +3,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
 
@@ -53,10 +54,10 @@ class DirectSolver:
         self._banded = n * (bw + 1) ** 2 < BAND_FLOPS_LIMIT
 
     def factorize(self, A):
-        A = A.tocsr()
+        """A solve function for A (sparse, or a dense ndarray of a small system)."""
         n = A.shape[0]
         if n <= DENSE_LIMIT:
-            D = A.toarray()
+            D = A if isinstance(A, np.ndarray) else A.toarray()
             if self.symmetric:
                 try:
                     c = sla.cho_factor(D, check_finite=False)
@@ -65,6 +66,7 @@ class DirectSolver:
                     pass
             f = sla.lu_factor(D, check_finite=False)
             return lambda b: sla.lu_solve(f, b, check_finite=False)
+        A = sps.csr_matrix(A)
         if self.symmetric:
             A.sort_indices()
             same = (self._pattern is not None and np.array_equal(self._pattern[0], A.indptr)
