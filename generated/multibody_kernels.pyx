@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 ccef63d04064558cd0b71d0ab37111c071e93f821d6bbeadb28aa69f9437f899
+# inputs: sha256 ac433d75671df710a2219e66a2cc218d4c807317fa2e75f88995abe14b6e3bf8
 # operations: body_inertia=836, body_frame=78, joint=1995
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.
@@ -716,3 +716,14 @@ def joint(const double[::1] x, const double[::1] c, double[::1] phi, double[:, :
     _expect("phi", (phi.shape[0],), (8,))
     _expect("Jx", (Jx.shape[0], Jx.shape[1]), (8, 16))
     _joint(&x[0], &c[0], &phi[0], &Jx[0, 0])
+
+
+def joint_many(const double[:, ::1] x, const double[::1] c, double[:, ::1] phi, double[:, :, ::1] Jx):
+    """joint() at each row of x (k × 16), in one call: phi (k × 8), Jx (k × 8 × 16)."""
+    _expect("x", (x.shape[1],), (16,))
+    _expect("c", (c.shape[0],), (12,))
+    _expect("phi", (phi.shape[0], phi.shape[1]), (x.shape[0], 8))
+    _expect("Jx", (Jx.shape[0], Jx.shape[1], Jx.shape[2]), (x.shape[0], 8, 16))
+    cdef Py_ssize_t i
+    for i in range(x.shape[0]):
+        _joint(&x[i, 0], &c[0], &phi[i, 0], &Jx[i, 0, 0])

@@ -217,7 +217,11 @@ class PlateModel:
         Macc = self.M @ acc
         A = None
         if tangent:
-            A = bp * self.M + K if C is None else bp * self.M + gp * C + K
+            # M, C and K come from one assembler, so they share one CSR pattern: add values.
+            data = K.data + bp * self.M.data
+            if C is not None:
+                data += gp * C.data
+            A = sps.csr_matrix((data, K.indices, K.indptr), shape=K.shape)
         scale = max(float(np.linalg.norm(self.F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
         return Residual(Macc + Q + Qd - self.F, np.zeros(0), A, None, scale, float(Qd @ v))
 

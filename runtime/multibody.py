@@ -151,13 +151,14 @@ class Mechanism:
             phi[j["at"]] = f
             Jv.append((Jx @ j["T"])[:, j["keep"]].ravel())
             if hessian:
+                # Σ λ_k ∂²Φ_k/∂x² by central differences of the exact Jacobian, in one call.
                 lj = lam[j["at"]]
                 h = 1e-7 * max(1.0, float(np.abs(x).max()))
-                Hx = np.empty((16, 16))
-                for k in range(16):
-                    d = np.zeros(16)
-                    d[k] = h
-                    Hx[:, k] = (self._joint_eval(j, x + d)[1].T @ lj - self._joint_eval(j, x - d)[1].T @ lj) / (2 * h)
+                X = x + np.vstack([h * np.eye(16), -h * np.eye(16)])
+                Jall = np.empty((32, 8, 16))
+                mk.joint_many(X, j["c"], np.empty((32, 8)), Jall)
+                dJ = Jall[:16, j["rows"]] - Jall[16:, j["rows"]]           # (k, row, a)
+                Hx = np.einsum("kra,r->ak", dJ, lj) / (2 * h)
                 Hq = j["T"].T @ (0.5 * (Hx + Hx.T)) @ j["T"]
                 Hv.append(Hq[np.ix_(j["keep"], j["keep"])].ravel())
         for k, row in enumerate(self._norm_rows):
