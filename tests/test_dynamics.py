@@ -47,10 +47,11 @@ def test_trapezoidal_limit_keeps_energy_and_the_modal_period(newton):
         assert integ.timing.factorizations < 0.01 * integ.timing.steps   # the factorisation is reused
 
 
-def test_numerical_damping_dissipates_high_frequencies_only():
+@pytest.mark.parametrize("method,rho", [("generalized-alpha", 0.5), ("hht-alpha", 0.6)])
+def test_numerical_damping_dissipates_high_frequencies_only(method, rho):
     m = strip()
     T = 1 / natural_modes(m, 1).frequencies_hz[0]
-    _, t, z, energy = integrate(m, T / 50, 500, rho_inf=0.5)
+    _, t, z, energy = integrate(m, T / 50, 500, rho_inf=rho, method=method)
     amp = lambda w: w.max() - w.min()  # noqa: E731
     first, last = amp(z[:50]), amp(z[-50:])
     assert 0.9 < last / first < 1.0        # a resolved mode loses a little
