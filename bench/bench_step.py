@@ -13,7 +13,6 @@ import argparse
 import dataclasses
 import time
 
-import numpy as np
 from threadpoolctl import threadpool_info
 
 from ancf.case import Damping, Mesh, load_case

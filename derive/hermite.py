@@ -1,5 +1,4 @@
 """Cubic Hermite beam functions (eq. 1) and the plate's Kronecker products S_ij (eq. 5)."""
-import sympy as sp
 
 # Index k = 4*(i-1) + (j-1) of S_ij = s_i(p1, a) s_j(p2, b): the paper's vector (6).
 N_SHAPE = 16

@@ -3,7 +3,6 @@
 The printed text is plain C arithmetic, which Cython compiles unchanged inside `nogil`
 functions (no `pow`, no ternaries, no casts).
 """
-import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 # Names that must not be used for temporaries (C and Cython keywords the kernels may meet).

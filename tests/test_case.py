@@ -1,11 +1,8 @@
 """Case files: bundled cases, defaults, and one clear message per kind of mistake."""
 
 import dataclasses
-import importlib.util
 import math
 import tomllib
-import sys
-from pathlib import Path
 
 import pytest
 

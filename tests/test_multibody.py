@@ -6,7 +6,6 @@ from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
 from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
-from ancf.solvers import natural_modes
 
 rng = np.random.default_rng(11)
 
