@@ -115,7 +115,7 @@ def body_kernels():
 
 
 def joint_kernel():
-    """The eight joint rows and their exact Jacobian in x = (r_i, τ1, τ2, r_j, p)."""
+    """The eleven joint rows and their exact Jacobian in x = (r_i, τ1, τ2, r_j, p)."""
     x = sp.symbols("x0:16", real=True)
     c = sp.symbols("c0:12", real=True)
     ri, t1, t2, rj = (sp.Matrix(x[3 * k:3 * k + 3]) for k in range(4))
@@ -123,9 +123,12 @@ def joint_kernel():
     rows = rigid.joint_constraints(ri, t1, t2, rj, sp.Matrix(x[12:16]), offset, c1, c2, axis)
     outs = [(f"phi[{i}]", f) for i, f in enumerate(rows)]
     outs += [(f"Jx[{16 * i + j}]", sp.diff(f, x[j])) for i, f in enumerate(rows) for j in range(16)]
-    return pointwise("joint", "const double* x, const double* c, double* phi, double* Jx", outs,
+    kernel = pointwise("joint", "const double* x, const double* c, double* phi, double* Jx", outs,
                      {**_slots(x, "x"), **_slots(c, "c")},
-                     "joint rows f1 (3), f2 (3), revolute (2) and ∂/∂x (8×16); c = (r_ij, c1, c2, axis)")
+                     "joint rows f1 (3), f2 (3), revolute (2), body closure (3) and ∂/∂x (11×16); "
+                     "c = (r_ij, c1, c2, axis)")
+    kernel["rows"] = len(rows)
+    return kernel
 
 
 def plate_spec(options=None):

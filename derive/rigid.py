@@ -48,11 +48,14 @@ def plate_frame(t1, t2):
 
 
 def joint_constraints(ri, t1, t2, rj, p, offset, c1, c2, axis):
-    """The eight joint rows: closure f1 (3), orientation f2 (3, eq. 27) and revolute (2).
+    """The eleven joint rows: closure in the plate frame f1 (3), orientation f2 (3, eq. 27),
+    the revolute pair (2), and closure in the body frame (3).
 
-    f1 = r_i + A_i r_ij − r_j; f2 = the axial vector of A_i A_jᵀ (A_ij = I);
-    revolute: c_kᵀ (A_iᵀ A_j) a = 0, k = 1, 2, with c1, c2 ⊥ a in the plate frame.
-    Fixed = f1 + f2, spherical = f1, revolute = f1 + the revolute pair.
+    f1 = r_i + A_i r_ij − r_j (the paper's, for a fixed joint, where A_i = A_j);
+    f2 = the axial vector of A_i A_jᵀ (A_ij = I); revolute: c_kᵀ (A_iᵀ A_j) a = 0, k = 1, 2,
+    with c1, c2 ⊥ a in the plate frame; body-frame closure r_i + A_j r_ij − r_j, where the
+    joint point is carried by the body, as a spherical or revolute joint needs.
+    Fixed = f1 + f2, spherical = body closure, revolute = body closure + the revolute pair.
     """
     Ai = plate_frame(t1, t2)
     Aj = rotation(p)
@@ -61,4 +64,5 @@ def joint_constraints(ri, t1, t2, rj, p, offset, c1, c2, axis):
     f2 = [(P[2, 1] - P[1, 2]) / 2, (P[0, 2] - P[2, 0]) / 2, (P[1, 0] - P[0, 1]) / 2]
     R = Ai.T * Aj
     rev = [c1.dot(R * axis), c2.dot(R * axis)]
-    return list(f1) + f2 + rev
+    body = ri + Aj * offset - rj
+    return list(f1) + f2 + rev + list(body)

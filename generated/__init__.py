@@ -1,7 +1,7 @@
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: init.py.jinja
-# inputs: sha256 439524443654ebed532447022006bff51e9257b1d692759eb6f49a7b053d2a68
-# operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13, body_inertia=836, body_frame=78, joint=1995
+# inputs: sha256 b1c8e46663a51025afdc0f336ad4282b85ff059db5777b517eb6d6278115314b
+# operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13, body_inertia=836, body_frame=78, joint=2040
 
 """Compiled kernels emitted from ancf.derive (plate_kernels, multibody_kernels), and the
 exact constants of the derivation that the runtime uses."""

@@ -15,7 +15,9 @@ from ancf.element import shape_functions
 from ancf.generated import multibody_kernels as mk
 from ancf.model import Residual
 
-JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (0, 1, 2), "revolute": (0, 1, 2, 6, 7)}
+# Rows of the generated joint kernel each joint uses: plate-frame closure 0-2, orientation
+# 3-5, revolute pair 6-7, body-frame closure 8-10.
+JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (8, 9, 10), "revolute": (8, 9, 10, 6, 7)}
 
 
 @dataclass
@@ -25,7 +27,8 @@ class RigidBody:
     position: tuple           # initial centre of mass
     attach: tuple             # (p1, p2) on the plate
     joint: str = "fixed"
-    offset: tuple = (0.0, 0.0, 0.0)   # r_ij: centre of mass from the attachment point, plate frame
+    offset: tuple = (0.0, 0.0, 0.0)   # r_ij: centre of mass from the attachment point (plate
+                                      # frame = body frame at the start)
     axis: tuple = (0.0, 1.0, 0.0)     # revolute axis, plate frame
 
 
@@ -127,7 +130,7 @@ class Mechanism:
         return np.concatenate([j["B"] @ x_el, q[r], q[p]])
 
     def _joint_eval(self, j, x):
-        phi, Jx = np.empty(8), np.empty((8, 16))
+        phi, Jx = np.empty(mk.JOINT_ROWS), np.empty((mk.JOINT_ROWS, 16))
         mk.joint(x, j["c"], phi, Jx)
         return phi[j["rows"]], Jx[j["rows"]]
 
@@ -155,8 +158,8 @@ class Mechanism:
                 lj = lam[j["at"]]
                 h = 1e-7 * max(1.0, float(np.abs(x).max()))
                 X = x + np.vstack([h * np.eye(16), -h * np.eye(16)])
-                Jall = np.empty((32, 8, 16))
-                mk.joint_many(X, j["c"], np.empty((32, 8)), Jall)
+                Jall = np.empty((32, mk.JOINT_ROWS, 16))
+                mk.joint_many(X, j["c"], np.empty((32, mk.JOINT_ROWS)), Jall)
                 dJ = Jall[:16, j["rows"]] - Jall[16:, j["rows"]]           # (k, row, a)
                 Hx = np.einsum("kra,r->ak", dJ, lj) / (2 * h)
                 Hq = j["T"].T @ (0.5 * (Hx + Hx.T)) @ j["T"]

@@ -101,7 +101,7 @@ def test_tip_mass_on_a_strip_vibrates_at_the_rayleigh_frequency(joint):
 
 
 def test_revolute_joint_keeps_its_axis_and_lets_the_body_swing_about_it():
-    # Centre of mass 2 cm beyond the tip: gravity turns the body about the width axis y.
+    # Centre of mass 2 cm beyond the tip, on a hinge along the width axis y.
     mech = strip_with_mass("revolute", offset=(0.02, 0.0, 0.0), inertia=(1e-6, 1e-6, 1e-6), g=-9.81, mass=0.05)
     integ = Integrator(mech, 1e-3, rho_inf=0.8)
     s = integ.initial_state()
@@ -118,4 +118,18 @@ def test_revolute_joint_keeps_its_axis_and_lets_the_body_swing_about_it():
     mk.body_frame(q[-4:].copy(), np.zeros(4), np.ones(3), Aj)
     R = Ai.T @ Aj                                              # relative rotation, plate frame
     assert np.abs(R @ [0, 1, 0] - [0, 1, 0]).max() < 1e-8      # the axis stays the axis
-    assert abs(np.arctan2(R[0, 2], R[0, 0])) > 0.05            # and the body turns about it
+    # and the body turns freely about it: the plate's tip swings down and turns while the
+    # 2 cm pendulum on it lags behind (no torque about the axis reaches it but its weight's)
+    assert abs(np.arctan2(R[0, 2], R[0, 0])) > 0.1
+    # the joint point rides with the body: the centre of mass stays 2 cm from it
+    assert abs(np.linalg.norm(x[9:12] - x[:3]) - 0.02) < 1e-10
+
+
+def test_spherical_joint_carries_an_offset_centre_of_mass_like_a_pendulum():
+    mech = strip_with_mass("spherical", offset=(0.0, 0.0, -0.03), inertia=(1e-6, 1e-6, 1e-6), g=-9.81, mass=0.05)
+    integ = Integrator(mech, 1e-3, rho_inf=0.8)
+    s = integ.initial_state()
+    for _ in range(100):
+        s = integ.advance(s, 1e-3)
+    x = mech._joint_x(mech._joints[0], s.u)
+    assert abs(np.linalg.norm(x[9:12] - x[:3]) - 0.03) < 1e-10
