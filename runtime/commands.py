@@ -11,13 +11,6 @@ from ancf.output import Recorder, VTKSeries, body_records, point_records, write_
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
 
 
-def _plate_only(case, command):
-    if case.bodies:
-        raise SimulationError(
-            f"[[body]]: `ancf {command}` works on the plate alone (constraints are in the dynamic "
-            "solver only); use `ancf run`, or remove the [[body]] tables")
-
-
 def system_of(case):
     """The plate, or the plate with its rigid bodies and joints."""
     from ancf.multibody import Mechanism
@@ -31,8 +24,7 @@ def _base_summary(case, command):
 
 def static(case, out="out", progress=True):
     """Static equilibrium under the dead loads; writes DIR/summary.json."""
-    _plate_only(case, "static")
-    model = PlateModel.from_case(case)
+    model = system_of(case)
     s = case.solver
     t0 = time.perf_counter()
     log = print if progress else None
@@ -40,9 +32,9 @@ def static(case, out="out", progress=True):
         result = solve_static(model, s.load_steps, s.tol, s.max_iter, log=log)
     x = model.full(result.u)
     summary = _base_summary(case, "static")
-    summary.update(points=point_records(model, case.output.points, x), load_steps=result.load_steps,
-                   iterations=result.iterations, wall_time_s=time.perf_counter() - t0,
-                   strain_energy=model.strain_energy(result.u))
+    summary.update(points=point_records(model, case.output.points, x), bodies=body_records(model, result.u),
+                   load_steps=result.load_steps, iterations=result.iterations,
+                   wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
     if case.output.vtk_every:
         VTKSeries(out, model).write(1.0, x)
     write_summary(out, summary)
@@ -51,24 +43,27 @@ def static(case, out="out", progress=True):
 
 def modes(case, out="out", progress=True):
     """Natural frequencies about the undeformed plate or the static equilibrium."""
-    _plate_only(case, "modes")
-    model = PlateModel.from_case(case)
+    model = system_of(case)
     t0 = time.perf_counter()
-    u = None
+    u, lam = None, None
     if case.modes.about == "static":
         s = case.solver
-        u = solve_static(model, s.load_steps, s.tol, s.max_iter).u
-    result = natural_modes(model, case.modes.count, u)
-    x = model.full(model.u0() if u is None else u)
+        with single_thread_blas():
+            equilibrium = solve_static(model, s.load_steps, s.tol, s.max_iter)
+        u, lam = equilibrium.u, equilibrium.lam
+    result = natural_modes(model, case.modes.count, u, lam)
+    x = model.full(model.q0() if u is None else u)
     summary = _base_summary(case, "modes")
-    summary.update(points=point_records(model, case.output.points, x), about=case.modes.about,
+    summary.update(points=point_records(model, case.output.points, x),
+                   bodies=body_records(model, model.q0() if u is None else u), about=case.modes.about,
                    frequencies_hz=result.frequencies_hz.tolist(), wall_time_s=time.perf_counter() - t0)
     if case.output.vtk_every:
         series = VTKSeries(out, model)
+        plate = getattr(model, "plate", model)
         for shape in result.shapes:
-            mode = np.zeros(model.mesh.n_dof)
-            mode[model.free] = shape
-            amp = 0.05 * max(model.mesh.a, model.mesh.b) / max(np.abs(series.P @ mode).max(), 1e-300)
+            mode = np.zeros(plate.mesh.n_dof)
+            mode[plate.free] = shape[:plate.n]
+            amp = 0.05 * plate.length / max(np.abs(series.P @ mode).max(), 1e-300)
             series.write(len(series.frames) + 1, x + amp * mode)   # "time" = mode number
     if progress:
         for i, f in enumerate(result.frequencies_hz, 1):

@@ -11,9 +11,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sps
 
-from ancf.solvers import DENSE_LIMIT, DirectSolver, SimulationError
+from ancf.solvers import DirectSolver, SimulationError, newton_matrix
 
 METHODS = ("generalized-alpha", "hht-alpha")
 
@@ -98,19 +97,6 @@ class Integrator:
         e["total"] = e["kinetic"] + e["strain"] + e["external"] + s.dissipated
         return e
 
-    def _matrix(self, res, s_c):
-        """The Newton matrix, with the constraint rows and columns scaled by s_c."""
-        if res.J is None:
-            return res.A
-        n, m = res.A.shape[0], res.J.shape[0]
-        if n + m <= DENSE_LIMIT:   # small: skip sparse block assembly, it is factorised dense
-            D = np.zeros((n + m, n + m))
-            D[:n, :n] = res.A.toarray()
-            Jd = s_c * res.J.toarray()
-            D[n:, :n], D[:n, n:] = Jd, Jd.T
-            return D
-        return sps.bmat([[res.A, s_c * res.J.T], [s_c * res.J, None]], format="csr")
-
     def step(self, s, h):
         """One step of size h from state s; returns the new state or raises SimulationError."""
         m, am, af, gamma, beta = self.model, self.am, self.af, self.gamma, self.beta
@@ -138,7 +124,7 @@ class Integrator:
             if res_norm <= self.tol * scale and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power)
             if need_tangent:
-                self._solve = self._solver.factorize(self._matrix(res, bp))
+                self._solve = self._solver.factorize(newton_matrix(res, bp))
                 self.timing.factorizations += 1
                 self.timing.factorization += time.perf_counter() - tb
                 tb = time.perf_counter()

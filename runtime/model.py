@@ -207,8 +207,8 @@ class PlateModel:
     def q0(self):
         return self.u0()
 
-    def residual(self, u, v, acc, lam, bp, gp, tangent=True):
-        """Residual of M q̈ + Q_e(u) + Q_d(v) − F and its Newton matrix β′M + γ′C + K."""
+    def residual(self, u, v, acc, lam, bp, gp, tangent=True, load=1.0):
+        """Residual of M q̈ + Q_e(u) + Q_d(v) − load·F and its Newton matrix β′M + γ′C + K."""
         if tangent:
             Q, K = self.internal_force_tangent(u)
         else:
@@ -222,8 +222,12 @@ class PlateModel:
             if C is not None:
                 data += gp * C.data
             A = sps.csr_matrix((data, K.indices, K.indptr), shape=K.shape)
-        scale = max(float(np.linalg.norm(self.F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
-        return Residual(Macc + Q + Qd - self.F, np.zeros(0), A, None, scale, float(Qd @ v))
+        F = load * self.F
+        scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
+        return Residual(Macc + Q + Qd - F, np.zeros(0), A, None, scale, float(Qd @ v))
+
+    def mass_matrix(self, q=None):
+        return self.M
 
     def damping_power(self, v):
         return float(self.damping_force(v, jacobian=False)[0] @ v)

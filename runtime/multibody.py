@@ -173,11 +173,11 @@ class Mechanism:
         J = sps.csr_matrix((np.concatenate(Jv), self._J_pattern), shape=(self.m, self.n))
         return phi, J, (np.concatenate(Hv) if hessian else None)
 
-    def _bodies(self, q, v, acc, bp, gp, tangent):
+    def _bodies(self, q, v, acc, bp, gp, tangent, load=1.0):
         """Body residual rows (Newton–Euler in Euler parameters) and their Newton block values."""
         r = np.zeros(self.n)
         values = []
-        g = self.plate.gravity
+        g = load * self.plate.gravity
         F, Fq, Fv, Fa = np.empty(4), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
         for k, b in enumerate(self.bodies):
             rs, ps = self.body_slice(k)
@@ -188,9 +188,9 @@ class Mechanism:
                 values += [np.full(3, bp * b.mass), (Fq + gp * Fv + bp * Fa).ravel()]
         return r, (np.concatenate(values) if values else np.zeros(0))
 
-    def residual(self, q, v, acc, lam, bp, gp, tangent=True):
-        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, bp, gp, tangent)
-        r, body_values = self._bodies(q, v, acc, bp, gp, tangent)
+    def residual(self, q, v, acc, lam, bp, gp, tangent=True, load=1.0):
+        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, bp, gp, tangent, load)
+        r, body_values = self._bodies(q, v, acc, bp, gp, tangent, load)
         phi, J, H = self.constraints(q, lam, hessian=tangent)
         r[:self.np] += plate.r
         r += J.T @ lam
@@ -200,30 +200,36 @@ class Mechanism:
             indptr = np.concatenate([P.indptr, np.full(self.n - self.np, P.indptr[-1])])
             A = (sps.csr_matrix((P.data, P.indices, indptr), shape=(self.n, self.n))
                  + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern), shape=(self.n, self.n)))
-        weights = [b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
+        weights = [load * b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
         return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power)
 
     def damping_power(self, v):
         return self.plate.damping_power(v[:self.np])
 
+    def mass_matrix(self, q, v=None):
+        """∂(M q̈)/∂q̈ at (q, v): the plate's constant mass and each body's m I3 and
+        4 Gᵀ J G (singular along p, which pᵀp = 1 takes care of)."""
+        v = np.zeros(self.n) if v is None else v
+        F, Fq, Fv, Fa = np.empty(4), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+        blocks = [self.plate.M]
+        for k, b in enumerate(self.bodies):
+            _, ps = self.body_slice(k)
+            mk.body_inertia(q[ps].copy(), v[ps].copy(), np.zeros(4), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+            blocks += [sps.identity(3) * b.mass, sps.csr_matrix(Fa)]
+        return sps.block_diag(blocks, format="csr")
+
     def initial_acceleration(self, q, v):
         """q̈ and λ from [M Φ_qᵀ; Φ_q 0] [q̈; λ] = [−f(q, v); −(Φ_q q̇)_q q̇]."""
         from ancf.solvers import DirectSolver
-        zero_m = np.zeros(self.m)
-        res0 = self.residual(q, v, np.zeros(self.n), zero_m, 1.0, 0.0, tangent=True)
-        # With bp = 1 and gp = 0 the Newton matrix is M + K + H; M alone is its part linear
-        # in q̈, found from a second evaluation at unit accelerations column by column is
-        # wasteful, so take K and H out instead: K from bp = 0.
-        resK = self.residual(q, v, np.zeros(self.n), zero_m, 0.0, 0.0, tangent=True)
-        M = (res0.A - resK.A).tocsr()
+        res = self.residual(q, v, np.zeros(self.n), np.zeros(self.m), 0.0, 0.0, tangent=False)
         _, J, _ = self.constraints(q)
         gamma = np.zeros(self.m)
         if np.any(v):
             h = 1e-7 * max(1.0, float(np.abs(q).max())) / max(float(np.abs(v).max()), 1e-300)
             gamma = ((self.constraints(q + h * v)[1] - self.constraints(q - h * v)[1]) @ v) / (2 * h)
-        K = sps.bmat([[M, J.T], [J, None]], format="csr")
-        sol = DirectSolver(symmetric=False).factorize(K)(np.concatenate([-res0.r, -gamma]))
-        return sol[:self.n], sol[self.n:], res0.power
+        K = sps.bmat([[self.mass_matrix(q, v), J.T], [J, None]], format="csr")
+        sol = DirectSolver(symmetric=False).factorize(K)(np.concatenate([-res.r, -gamma]))
+        return sol[:self.n], sol[self.n:], res.power
 
     def energies(self, q, v):
         e = self.plate.energies(q[:self.np], v[:self.np])

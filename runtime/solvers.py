@@ -99,69 +99,88 @@ def _norm(x):
     return float(np.linalg.norm(x))
 
 
+def newton_matrix(res, s_c):
+    """The Newton matrix of a residual: A, or [A, s_c Φ_qᵀ; s_c Φ_q, 0] with constraints
+    (the scaling keeps the saddle point balanced); small systems come back dense."""
+    if res.J is None:
+        return res.A
+    n, m = res.A.shape[0], res.J.shape[0]
+    if n + m <= DENSE_LIMIT:
+        D = np.zeros((n + m, n + m))
+        D[:n, :n] = res.A.toarray()
+        Jd = s_c * res.J.toarray()
+        D[n:, :n], D[:n, n:] = Jd, Jd.T
+        return D
+    return sps.bmat([[res.A, s_c * res.J.T], [s_c * res.J, None]], format="csr")
+
+
 @dataclass
 class StaticResult:
-    u: np.ndarray
-    load_steps: int        # accepted load increments
-    iterations: int        # Newton iterations in all
+    u: np.ndarray           # coordinates q at equilibrium
+    load_steps: int         # accepted load increments
+    iterations: int         # Newton iterations in all
+    lam: np.ndarray = None  # Lagrange multipliers (constraint forces), if any
 
 
-def newton(residual_tangent, u, tol, max_iter, scale, length):
-    """Newton on the exact tangent; returns (u, converged, iterations, residual norm).
+def _static_newton(model, q, lam, load, tol, max_iter, solver):
+    """Newton on the exact tangent for the equilibrium at one load factor.
 
-    Converged when |r| <= tol·scale, or when the increment is below tol·length: a stiff
-    plate's residual has a round-off floor that can lie above tol·|F|.
+    Converged when |r| <= tol·scale and |Φ| <= tol·length, or when the increment is below
+    tol·length: a stiff plate's residual has a round-off floor that can lie above tol·|F|.
     """
-    r, K = residual_tangent(u)
-    res = _norm(r)
-    solver = DirectSolver(symmetric=True)
+    n, zero = model.n, np.zeros(model.n)
+    length, res_norm = model.length, np.inf
     for it in range(1, max_iter + 1):
-        if not np.isfinite(res):
-            return u, False, it, res
-        if res <= tol * scale:
-            return u, True, it - 1, res
-        du = solver.factorize(K)(r)
-        u = u - du
-        r, K = residual_tangent(u)
-        res = _norm(r)
-        if _norm(du) <= tol * length and np.isfinite(res):
-            return u, True, it, res
-    return u, res <= tol * scale, max_iter, res
+        res = model.residual(q, zero, zero, lam, 0.0, 0.0, True, load)
+        res_norm = _norm(res.r)
+        cons = _norm(res.phi) if len(res.phi) else 0.0
+        if not (np.isfinite(res_norm) and np.isfinite(cons)):
+            return q, lam, False, it, res_norm
+        if res_norm <= tol * res.scale and cons <= tol * length:
+            return q, lam, True, it - 1, res_norm
+        s_c = float(np.median(np.abs(res.A.diagonal()))) or 1.0
+        rhs = np.concatenate([res.r, s_c * res.phi]) if len(res.phi) else res.r
+        try:
+            sol = solver.factorize(newton_matrix(res, s_c))(rhs)
+        except (np.linalg.LinAlgError, RuntimeError):   # singular: no static stiffness
+            return q, lam, False, it, res_norm
+        q = q - sol[:n]
+        if len(res.phi):
+            lam = lam - s_c * sol[n:]
+        if not np.all(np.isfinite(sol)):
+            return q, lam, False, it, res_norm
+        if _norm(sol[:n]) <= tol * length and cons <= tol * length:
+            return q, lam, True, it, res_norm
+    return q, lam, False, max_iter, res_norm
 
 
 def solve_static(model, load_steps=10, tol=1e-8, max_iter=30, u=None, log=None, min_fraction=1e-4):
-    """Equilibrium Q_e(u) = F under dead loads, the load applied in `load_steps` increments.
-
-    A Newton failure halves the increment (step cutting) down to `min_fraction` of the load.
-    """
-    u = model.u0() if u is None else np.array(u, dtype=float)
-    F = model.F
-    scale = max(_norm(F), 1e-300)
-    lam, dlam, accepted, its = 0.0, 1.0 / load_steps, 0, 0
-    while lam < 1.0:
-        target = lam + dlam
+    """Equilibrium under the dead loads, applied in `load_steps` increments; a PlateModel
+    or a Mechanism (bodies on joints, with their weight). A Newton failure halves the
+    increment (step cutting) down to `min_fraction` of the load."""
+    q = model.q0() if u is None else np.array(u, dtype=float)
+    lam = np.zeros(model.m)
+    solver = DirectSolver(symmetric=model.m == 0)
+    load, dload, accepted, its = 0.0, 1.0 / load_steps, 0, 0
+    while load < 1.0:
+        target = load + dload
         if target > 1.0 - 1e-9:      # no sliver of a step from rounding in the increments
             target = 1.0
-
-        def residual_tangent(x, target=target):
-            Q, K = model.internal_force_tangent(x)
-            return Q - target * F, K
-
-        trial, ok, n, res = newton(residual_tangent, u, tol, max_iter, scale,
-                                   max(model.mesh.a, model.mesh.b))
+        trial, trial_lam, ok, n, res = _static_newton(model, q, lam, target, tol, max_iter, solver)
         its += n
         if ok:
-            u, lam, accepted = trial, target, accepted + 1
+            q, lam, load, accepted = trial, trial_lam, target, accepted + 1
             if log:
-                log(f"load factor {lam:.4g}: {n} Newton iterations, residual {res:.2e}")
+                log(f"load factor {load:.4g}: {n} Newton iterations, residual {res:.2e}")
             continue
-        dlam /= 2
-        if dlam < min_fraction:
+        dload /= 2
+        if dload < min_fraction:
             raise SimulationError(
-                f"static: Newton did not converge at load factor {target:.4g} (residual {res:.3e}, "
-                f"tolerance {tol * scale:.3e}) even with increments of {2 * dlam:.2e}; "
-                f"try more [solver] load_steps, a larger max_iter, or check the boundary conditions")
-    return StaticResult(u, accepted, its)
+                f"static: Newton did not converge at load factor {target:.4g} (residual {res:.3e}) "
+                f"even with increments of {2 * dload:.2e}; try more [solver] load_steps, a larger "
+                f"max_iter, or check the boundary conditions (a body on a spherical or revolute "
+                f"joint has no static stiffness about it: try `ancf run` with damping)")
+    return StaticResult(q, accepted, its, lam)
 
 
 @dataclass
@@ -170,18 +189,37 @@ class ModalResult:
     shapes: np.ndarray      # (count, n) mass-normalised, in the unknowns u
 
 
-def natural_modes(model, count=6, u=None):
-    """Lowest natural frequencies about the state u (default: the undeformed plate)."""
-    u = model.u0() if u is None else u
-    _, K = model.internal_force_tangent(u)
-    M = model.M
-    count = min(count, model.n)
-    if model.n <= 2000:
-        w2, X = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[0, count - 1])
+def natural_modes(model, count=6, u=None, lam=None):
+    """Lowest natural frequencies about the state u (default: the undeformed plate).
+
+    With constraints (a Mechanism) the problem is reduced to the null space of Φ_q, with
+    the constraint forces λ of that state in the stiffness (Σ λ_k ∂²Φ_k).
+    """
+    u = model.q0() if u is None else u
+    lam = np.zeros(model.m) if lam is None else lam
+    zero = np.zeros(model.n)
+    res = model.residual(u, zero, zero, lam, 0.0, 0.0, True)
+    K, M = res.A, model.mass_matrix(u)
+    Z = None
+    if model.m:
+        if model.n > 3000:
+            raise SimulationError(f"modes: {model.n} coordinates with constraints is more than the dense "
+                                  "null-space reduction here handles (3000); use a coarser mesh")
+        Z = sla.null_space(res.J.toarray())
+        K, M = Z.T @ K.toarray() @ Z, Z.T @ M.toarray() @ Z
+        K, M = 0.5 * (K + K.T), 0.5 * (M + M.T)
+    n = K.shape[0]
+    count = min(count, n)
+    if n <= 2000:
+        Kd = K if isinstance(K, np.ndarray) else K.toarray()
+        Md = M if isinstance(M, np.ndarray) else M.toarray()
+        w2, X = sla.eigh(Kd, Md, subset_by_index=[0, count - 1])
     else:
         # Shift-invert about a small negative value: safe even with rigid-body modes.
         w2, X = spla.eigsh(K.tocsc(), k=count, M=M.tocsc(), sigma=-1.0, which="LM")
         order = np.argsort(w2)
         w2, X = w2[order], X[:, order]
+    if Z is not None:
+        X = Z @ X
     freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
     return ModalResult(freq, X.T)

@@ -102,9 +102,13 @@ def test_loaded_plate_runs_with_its_weight(tmp_path):
     assert e["dissipated"] > 0 and abs(e["total"]) < 1e-3 * e["strain"]
 
 
-def test_static_and_modes_refuse_bodies_clearly(tmp_path, capsys):
-    assert main(["static", "loaded_plate", "--out", str(tmp_path / "o"), "--quiet"]) == 1
-    assert "[[body]]: `ancf static` works on the plate alone" in capsys.readouterr().err
+def test_static_and_modes_of_the_loaded_plate(tmp_path):
+    assert main(["static", "loaded_plate", "--out", str(tmp_path / "s"), "--quiet"]) == 0
+    s = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert s["bodies"][0]["displacement"][2] < -0.2 and s["points"][0]["displacement"][2] < -0.2
+    assert main(["modes", "loaded_plate", "--out", str(tmp_path / "m"), "--quiet"]) == 0
+    f = json.loads((tmp_path / "m" / "summary.json").read_text())["frequencies_hz"]
+    assert 0.8 < f[0] < 0.95          # the weight brings the plate's 2.07 Hz down
 
 
 def test_convergence_runs_each_mesh_and_plots(tmp_path):

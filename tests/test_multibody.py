@@ -133,3 +133,39 @@ def test_spherical_joint_carries_an_offset_centre_of_mass_like_a_pendulum():
         s = integ.advance(s, 1e-3)
     x = mech._joint_x(mech._joints[0], s.u)
     assert abs(np.linalg.norm(x[9:12] - x[:3]) - 0.03) < 1e-10
+
+
+def loaded_plate(n1=4, n2=2):
+    import dataclasses
+
+    from ancf.case import Mesh, load_case
+    case = load_case("loaded_plate")
+    return Mechanism.from_case(dataclasses.replace(case, mesh=Mesh(n1, n2)))
+
+
+def test_static_equilibrium_carries_the_weight_through_the_joint():
+    from ancf.solvers import solve_static
+    mech = loaded_plate()
+    r = solve_static(mech, load_steps=5)
+    # The body's equation at rest: −m g − λ_f1 = 0, so the closure rows carry its weight.
+    assert np.allclose(r.lam[:3], [0, 0, 0.26 * 9.81], rtol=1e-9, atol=1e-9)
+    res = mech.residual(r.u, np.zeros(mech.n), np.zeros(mech.n), r.lam, 0.0, 0.0, False)
+    assert np.linalg.norm(res.r) < 1e-7 * res.scale and np.abs(res.phi).max() < 1e-12
+
+
+def test_modes_about_the_loaded_equilibrium_match_small_oscillations_about_it():
+    from ancf.solvers import natural_modes, single_thread_blas, solve_static
+    mech = loaded_plate()
+    eq = solve_static(mech, load_steps=5)
+    modal = natural_modes(mech, 1, eq.u, eq.lam)
+    T = 1 / modal.frequencies_hz[0]
+    assert abs(np.abs(mech.constraints(eq.u)[1] @ modal.shapes[0]).max()) < 1e-10
+    integ = Integrator(mech, T / 100, rho_inf=1.0, tol=1e-10)
+    s = integ.initial_state(eq.u, 1e-4 * modal.shapes[0] / np.abs(modal.shapes[0]).max())
+    t, z = [], []
+    with single_thread_blas():
+        for _ in range(300):
+            s = integ.advance(s, T / 100)
+            t.append(s.t)
+            z.append(mech.body_positions(s.u)[0, 2])
+    assert abs(period(np.array(t), np.array(z)) / T - 1 - (2 * np.pi / 100) ** 2 / 12) < 2e-3
