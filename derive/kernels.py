@@ -93,42 +93,63 @@ def rigidity_kernel():
                      "(D11, D22, D12, D1122) of an orthotropic plate")
 
 
-def body_kernels():
-    """Euler-parameter rotational dynamics: the inertia force and its three Jacobians."""
-    p, pd, pdd = (sp.symbols(f"{n}0:4", real=True) for n in ("p", "pd", "pdd"))
+# Body orientation parametrisations: kernel-name suffix, coordinate count.
+ORIENTATIONS = {"euler-parameters": ("", 4), "cardan": ("_cardan", 3)}
+
+
+def _orientation(kind):
+    suffix, n = ORIENTATIONS[kind]
+    q, qd, qdd = (sp.symbols(f"{name}0:{n}", real=True) for name in ("p", "pd", "pdd"))
     J = sp.symbols("J0:3", positive=True)
+    if kind == "euler-parameters":
+        A, T = rigid.rotation(sp.Matrix(q)), rigid.rotational_kinetic_energy(list(q), list(qd), J)
+    else:
+        A, T = rigid.cardan_rotation(q), rigid.cardan_kinetic_energy(q, qd, J)
+    return suffix, n, q, qd, qdd, J, A, T
+
+
+def body_kernels(kind):
+    """Rotational dynamics: the inertia force and its three Jacobians, the frame and T."""
+    suffix, n, p, pd, pdd, J, A, T = _orientation(kind)
     slots = {**_slots(p, "p"), **_slots(pd, "pd"), **_slots(pdd, "pdd"), **_slots(J, "J")}
-    F = rigid.rotational_inertia_force(list(p), list(pd), list(pdd), J)
+    F = rigid.rotational_inertia_force(list(p), list(pd), list(pdd), J, T)
     outs = [(f"F[{i}]", f) for i, f in enumerate(F)]
     for name, wrt in (("Fq", p), ("Fv", pd), ("Fa", pdd)):
-        outs += [(f"{name}[{4 * i + j}]", sp.diff(F[i], wrt[j])) for i in range(4) for j in range(4)]
-    A = rigid.rotation(sp.Matrix(p))
-    T = rigid.rotational_kinetic_energy(list(p), list(pd), J)
+        outs += [(f"{name}[{n * i + j}]", sp.diff(F[i], wrt[j])) for i in range(n) for j in range(n)]
     return [
-        pointwise("body_inertia", "const double* p, const double* pd, const double* pdd, const double* J, "
-                  "double* F, double* Fq, double* Fv, double* Fa", outs, slots,
-                  "F = d/dt ∂T/∂ṗ − ∂T/∂p and ∂F/∂p, ∂F/∂ṗ, ∂F/∂p̈ (4×4 each)"),
-        pointwise("body_frame", "const double* p, const double* pd, const double* J, double* A, double* T",
+        pointwise(f"body_inertia{suffix}", "const double* p, const double* pd, const double* pdd, "
+                  "const double* J, double* F, double* Fq, double* Fv, double* Fa", outs, slots,
+                  f"{kind}: F = d/dt ∂T/∂q̇ − ∂T/∂q and ∂F/∂q, ∂F/∂q̇, ∂F/∂q̈ ({n}×{n} each)"),
+        pointwise(f"body_frame{suffix}", "const double* p, const double* pd, const double* J, double* A, double* T",
                   [(f"A[{i}]", A[i // 3, i % 3]) for i in range(9)] + [("T[0]", T)], slots,
-                  "A(p) (3×3, row-major) and the rotational kinetic energy"),
+                  f"{kind}: A (3×3, row-major) and the rotational kinetic energy"),
     ]
 
 
-def joint_kernel():
-    """The eleven joint rows and their exact Jacobian in x = (r_i, τ1, τ2, r_j, p)."""
-    x = sp.symbols("x0:16", real=True)
+def joint_kernel(kind):
+    """The eleven joint rows and their exact Jacobian in x = (r_i, τ1, τ2, r_j, orientation)."""
+    suffix, n, p, *_ , A, _ = _orientation(kind)
+    x = sp.symbols(f"x0:{12 + n}", real=True)
     c = sp.symbols("c0:12", real=True)
     ri, t1, t2, rj = (sp.Matrix(x[3 * k:3 * k + 3]) for k in range(4))
     offset, c1, c2, axis = (sp.Matrix(c[3 * k:3 * k + 3]) for k in range(4))
-    rows = rigid.joint_constraints(ri, t1, t2, rj, sp.Matrix(x[12:16]), offset, c1, c2, axis)
+    Aj = A.subs(dict(zip(p, x[12:])))
+    rows = rigid.joint_constraints(ri, t1, t2, rj, Aj, offset, c1, c2, axis)
     outs = [(f"phi[{i}]", f) for i, f in enumerate(rows)]
-    outs += [(f"Jx[{16 * i + j}]", sp.diff(f, x[j])) for i, f in enumerate(rows) for j in range(16)]
-    kernel = pointwise("joint", "const double* x, const double* c, double* phi, double* Jx", outs,
-                     {**_slots(x, "x"), **_slots(c, "c")},
-                     "joint rows f1 (3), f2 (3), revolute (2), body closure (3) and ∂/∂x (11×16); "
-                     "c = (r_ij, c1, c2, axis)")
+    outs += [(f"Jx[{(12 + n) * i + j}]", sp.diff(f, x[j])) for i, f in enumerate(rows) for j in range(12 + n)]
+    kernel = pointwise(f"joint{suffix}", "const double* x, const double* c, double* phi, double* Jx", outs,
+                       {**_slots(x, "x"), **_slots(c, "c")},
+                       f"{kind}: joint rows f1 (3), f2 (3), revolute (2), body closure (3) and ∂/∂x "
+                       f"(11×{12 + n}); c = (r_ij, c1, c2, axis)")
     kernel["rows"] = len(rows)
     return kernel
+
+
+def multibody_kernels():
+    out = []
+    for kind in ORIENTATIONS:
+        out += body_kernels(kind) + [joint_kernel(kind)]
+    return out
 
 
 def plate_spec(options=None):
@@ -146,7 +167,8 @@ def plate_spec(options=None):
         "orders": [list(o) for o in hermite.LOCAL_VECTOR_ORDERS],
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
         "kernels": {k["name"]: k for k in kernels},
-        "multibody": {k["name"]: k for k in body_kernels() + [joint_kernel()]},
+        "multibody": {k["name"]: k for k in multibody_kernels()},
+        "orientations": [{"kind": kind, "suffix": sfx, "n": n} for kind, (sfx, n) in ORIENTATIONS.items()],
         # Exact rationals of the damping model's auxiliary problem (sect. 4.1).
         "constants": {"mass_coefficient": _fraction(damping.mass_coefficient()),
                       "cubic_coefficient": _fraction(damping.cubic_coefficient()),

@@ -1,6 +1,7 @@
 """Rigid bodies in Euler parameters, and the joints that attach them to the plate (sect. 3).
 
-A body's coordinates are its centre of mass r_j and Euler parameters p (with pᵀp = 1).
+A body's coordinates are its centre of mass r_j and either Euler parameters p (with
+pᵀp = 1, the default: no singularity) or the paper's Cardan angles α (singular at α2 = ±90°).
 The plate side of a joint enters through its position r_i and slopes τ1, τ2 at the
 attachment point; its frame A_i is Gram–Schmidt on the slopes, exactly (the paper
 approximates A_i ≈ [τ1 τ2 τ3] only to differentiate it; here SymPy differentiates the
@@ -18,19 +19,44 @@ def rotation(p):
         [2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), e0**2 - e1**2 - e2**2 + e3**2]])
 
 
+def cardan_rotation(a):
+    """A(α) = R_x(α1) R_y(α2) R_z(α3) of Cardan angles (sect. 3.3), body to global."""
+    c1, c2, c3 = (sp.cos(x) for x in a)
+    s1, s2, s3 = (sp.sin(x) for x in a)
+    Rx = sp.Matrix([[1, 0, 0], [0, c1, -s1], [0, s1, c1]])
+    Ry = sp.Matrix([[c2, 0, s2], [0, 1, 0], [-s2, 0, c2]])
+    Rz = sp.Matrix([[c3, -s3, 0], [s3, c3, 0], [0, 0, 1]])
+    return Rx * Ry * Rz
+
+
+def body_angular_velocity(A, q, qd):
+    """ω' = vee(Aᵀ Ȧ), the body-frame angular velocity of any parametrisation A(q)."""
+    Adot = sum((sp.diff(A, x) * v for x, v in zip(q, qd)), sp.zeros(3, 3))
+    W = A.T * Adot
+    return sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])
+
+
 def body_G(p):
     """G(p): the body-frame angular velocity is ω' = 2 G ṗ."""
     e0, e1, e2, e3 = p
     return sp.Matrix([[-e1, e0, e3, -e2], [-e2, -e3, e0, e1], [-e3, e2, -e1, e0]])
 
 
-def rotational_inertia_force(p, pd, pdd, J):
-    """d/dt ∂T/∂ṗ − ∂T/∂p of T = ½ ω'ᵀ J ω' (J principal, body frame), by Lagrange."""
-    T = rotational_kinetic_energy(p, pd, J)
+def rotational_inertia_force(p, pd, pdd, J, T=None):
+    """d/dt ∂T/∂ṗ − ∂T/∂p of T = ½ ω'ᵀ J ω' (J principal, body frame), by Lagrange;
+    T defaults to the Euler-parameter energy, any other T(p, ṗ) may be given."""
+    T = rotational_kinetic_energy(p, pd, J) if T is None else T
+    n = len(p)
     dT_dpd = [sp.diff(T, v) for v in pd]
     # d/dt of a function of (p, ṗ): chain rule with ṗ and p̈.
-    ddt = [sum(sp.diff(f, p[k]) * pd[k] + sp.diff(f, pd[k]) * pdd[k] for k in range(4)) for f in dT_dpd]
-    return [ddt[i] - sp.diff(T, p[i]) for i in range(4)]
+    ddt = [sum(sp.diff(f, p[k]) * pd[k] + sp.diff(f, pd[k]) * pdd[k] for k in range(n)) for f in dT_dpd]
+    return [ddt[i] - sp.diff(T, p[i]) for i in range(n)]
+
+
+def cardan_kinetic_energy(a, ad, J):
+    """½ ω'ᵀ J ω' with ω' from the Cardan angles' rotation matrix."""
+    w = body_angular_velocity(cardan_rotation(a), a, ad)
+    return sp.Rational(1, 2) * sum(J[k] * w[k] ** 2 for k in range(3))
 
 
 def rotational_kinetic_energy(p, pd, J):
@@ -47,7 +73,7 @@ def plate_frame(t1, t2):
     return sp.Matrix.hstack(a, b, a.cross(b))
 
 
-def joint_constraints(ri, t1, t2, rj, p, offset, c1, c2, axis):
+def joint_constraints(ri, t1, t2, rj, Aj, offset, c1, c2, axis):
     """The eleven joint rows: closure in the plate frame f1 (3), orientation f2 (3, eq. 27),
     the revolute pair (2), and closure in the body frame (3).
 
@@ -58,7 +84,6 @@ def joint_constraints(ri, t1, t2, rj, p, offset, c1, c2, axis):
     Fixed = f1 + f2, spherical = body closure, revolute = body closure + the revolute pair.
     """
     Ai = plate_frame(t1, t2)
-    Aj = rotation(p)
     f1 = ri + Ai * offset - rj
     P = Ai * Aj.T
     f2 = [(P[2, 1] - P[1, 2]) / 2, (P[0, 2] - P[2, 0]) / 2, (P[1, 0] - P[0, 1]) / 2]

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 fbfe92a549ce8aab9bab5d544939c9eda89952a0ace3e0173ef75a0d612865f3
+# inputs: sha256 8d055f3272acfa096aed3826429b5b8e94d3d54d4db89c1aa43eecf08e25860d
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).

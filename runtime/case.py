@@ -26,7 +26,7 @@ import numpy as np
 __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
     "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output",
-    "EDGES", "BOUNDARY_TYPES", "JOINTS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
+    "EDGES", "BOUNDARY_TYPES", "JOINTS", "ORIENTATIONS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
     "DEFAULT_GRAVITY", "load_case", "parse_case", "bundled_cases",
 ]
 
@@ -36,6 +36,7 @@ Vec3 = tuple[float, float, float]
 EDGES = ("p1=0", "p1=a", "p2=0", "p2=b")
 BOUNDARY_TYPES = ("clamped", "simply-supported")
 JOINTS = ("fixed", "spherical", "revolute")
+ORIENTATIONS = ("euler-parameters", "cardan")
 DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
 DAMPING_PARAMS = {"none": (), "mass-proportional": ("alpha",),
                   "quadratic": ("alpha1", "alpha2"), "quadratic-mass": ("beta1", "beta2")}
@@ -125,6 +126,7 @@ class Body:
     attach: Vec2          # (p1, p2)
     joint: str = "fixed"  # one of JOINTS
     axis: Optional[Vec3] = None  # unit vector, revolute joints only (default (0, 1, 0))
+    orientation: str = "euler-parameters"  # or "cardan" (the paper's angles; singular at α2 = ±90°)
 
 
 @dataclass(frozen=True)
@@ -466,7 +468,7 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
     out = []
     for i, entry in enumerate(entries, 1):
         t = _Table(f"[[body]] #{i}", entry,
-                   ("mass", "com_offset", "inertia", "attach", "joint", "axis"))
+                   ("mass", "com_offset", "inertia", "attach", "joint", "axis", "orientation"))
         mass = t.positive("mass")
         com = t.vector("com_offset", default=(0.0, 0.0, 0.0), names="[x, y, z] (m)")
         inertia = t.vector("inertia", names="[I1, I2, I3] of positive numbers (kg·m²)")
@@ -486,7 +488,8 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
             axis = tuple(x / norm for x in axis)
         elif t.has("axis"):
             t.fail("axis", f"axis is only used with joint = 'revolute' (joint is {joint!r})")
-        out.append(Body(mass, com, inertia, attach, joint, axis))
+        orientation = t.choice("orientation", ORIENTATIONS, default="euler-parameters")
+        out.append(Body(mass, com, inertia, attach, joint, axis, orientation))
     return tuple(out)
 
 

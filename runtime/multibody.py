@@ -1,10 +1,11 @@
 """The plate with rigid bodies attached through joints (Yoo et al. 2004, section 3).
 
-Coordinates q = (plate unknowns, then per body its centre of mass r_j and Euler
-parameters p); constraints: each joint's rows (closure f1, orientation f2 of eq. 27, or a
-revolute pair) and each body's pᵀp = 1. Body terms and joint Jacobians come from the
-generated multibody kernels; the joint's second-derivative term Σ λ_k ∂²Φ_k/∂x² of the
-Newton matrix is a central difference of that exact Jacobian (16 variables per joint).
+Coordinates q = (plate unknowns, then per body its centre of mass r_j and orientation:
+Euler parameters p, the default, or the paper's Cardan angles α); constraints: each
+joint's rows (closure f1, orientation f2 of eq. 27, or a revolute pair) and each Euler
+body's pᵀp = 1. Body terms and joint Jacobians come from the generated multibody kernels;
+the joint's second-derivative term Σ λ_k ∂²Φ_k/∂x² of the Newton matrix is a central
+difference of that exact Jacobian (15 or 16 variables per joint).
 """
 from dataclasses import dataclass
 
@@ -20,6 +21,25 @@ from ancf.model import Residual
 JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (8, 9, 10), "revolute": (8, 9, 10, 6, 7)}
 
 
+@dataclass(frozen=True)
+class Orientation:
+    """A body orientation parametrisation: its coordinate count, value at the start
+    (aligned with the plate), the norm constraint it needs, and its generated kernels."""
+    n: int
+    start: tuple
+    normalised: bool
+    inertia: object
+    frame: object
+    joint_many: object
+
+
+ORIENTATIONS = {
+    "euler-parameters": Orientation(4, (1.0, 0.0, 0.0, 0.0), True, mk.body_inertia, mk.body_frame, mk.joint_many),
+    "cardan": Orientation(3, (0.0, 0.0, 0.0), False, mk.body_inertia_cardan, mk.body_frame_cardan,
+                          mk.joint_many_cardan),
+}
+
+
 @dataclass
 class RigidBody:
     mass: float
@@ -30,6 +50,7 @@ class RigidBody:
     offset: tuple = (0.0, 0.0, 0.0)   # r_ij: centre of mass from the attachment point (plate
                                       # frame = body frame at the start)
     axis: tuple = (0.0, 1.0, 0.0)     # revolute axis, plate frame
+    orientation: str = "euler-parameters"   # or "cardan" (singular at α2 = ±90°)
 
 
 def _perpendicular_pair(axis):
@@ -46,7 +67,13 @@ class Mechanism:
     def __init__(self, plate, bodies):
         self.plate, self.bodies = plate, list(bodies)
         self.np = plate.n
-        self.n = plate.n + 7 * len(self.bodies)
+        for b in self.bodies:
+            if b.orientation not in ORIENTATIONS:
+                raise ValueError(f"orientation {b.orientation!r}: expected one of {', '.join(ORIENTATIONS)}")
+        self._kind = [ORIENTATIONS[b.orientation] for b in self.bodies]
+        sizes = [3 + o.n for o in self._kind]
+        self._start = self.np + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int) if sizes else []
+        self.n = plate.n + sum(sizes)
         self.symmetric = False
         self.length = plate.length
         mesh = plate.mesh
@@ -68,8 +95,9 @@ class Mechanism:
             j["cols"] = cols[j["keep"]]
             self._joints.append(j)
             row += len(rows)
-        self._norm_rows = row + np.arange(len(self.bodies))
-        self.m = row + len(self.bodies)
+        self._normalised = [k for k, o in enumerate(self._kind) if o.normalised]
+        self._norm_rows = row + np.arange(len(self._normalised))
+        self.m = row + len(self._normalised)
         self._patterns()
 
     def _patterns(self):
@@ -81,16 +109,18 @@ class Mechanism:
             Jj.append(np.tile(j["cols"], len(j["at"])))
             Hi.append(np.repeat(j["cols"], len(j["cols"])))
             Hj.append(np.tile(j["cols"], len(j["cols"])))
-        Ai, Aj = [], []
-        for k in range(len(self.bodies)):
-            rs, ps = self.body_slice(k)
-            pidx = np.arange(ps.start, ps.stop)
-            Ji.append(np.repeat(self._norm_rows[k], 4))
+        for row, k in zip(self._norm_rows, self._normalised):
+            pidx = np.arange(self.body_slice(k)[1].start, self.body_slice(k)[1].stop)
+            Ji.append(np.repeat(row, 4))
             Jj.append(pidx)
             Hi.append(pidx)
             Hj.append(pidx)
-            Ai += [np.arange(rs.start, rs.stop), np.repeat(pidx, 4)]
-            Aj += [np.arange(rs.start, rs.stop), np.tile(pidx, 4)]
+        Ai, Aj = [], []
+        for k, o in enumerate(self._kind):
+            rs, ps = self.body_slice(k)
+            pidx = np.arange(ps.start, ps.stop)
+            Ai += [np.arange(rs.start, rs.stop), np.repeat(pidx, o.n)]
+            Aj += [np.arange(rs.start, rs.stop), np.tile(pidx, o.n)]
         cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)  # noqa: E731
         self._J_pattern = (cat(Ji), cat(Jj))
         self._H_pattern = (cat(Hi + Ai), cat(Hj + Aj))
@@ -103,18 +133,20 @@ class Mechanism:
         for b in case.bodies:
             base = plate.point_matrix([b.attach]) @ plate.x0
             bodies.append(RigidBody(b.mass, tuple(b.inertia), tuple(base + np.asarray(b.com_offset)),
-                                    tuple(b.attach), b.joint, tuple(b.com_offset), tuple(b.axis or (0, 1, 0))))
+                                    tuple(b.attach), b.joint, tuple(b.com_offset), tuple(b.axis or (0, 1, 0)),
+                                    b.orientation))
         return cls(plate, bodies)
 
     # ------------------------------------------------------------------ coordinates
     def body_slice(self, k):
-        s = self.np + 7 * k
-        return slice(s, s + 3), slice(s + 3, s + 7)
+        """(centre of mass, orientation) slices of body k in q."""
+        s = int(self._start[k])
+        return slice(s, s + 3), slice(s + 3, s + 3 + self._kind[k].n)
 
     def q0(self):
         q = [self.plate.u0()]
-        for b in self.bodies:
-            q += [np.asarray(b.position, float), np.array([1.0, 0.0, 0.0, 0.0])]
+        for b, o in zip(self.bodies, self._kind):
+            q += [np.asarray(b.position, float), np.array(o.start)]
         return np.concatenate(q)
 
     def full(self, q):
@@ -129,19 +161,22 @@ class Mechanism:
         r, p = self.body_slice(j["body"])
         return np.concatenate([j["B"] @ x_el, q[r], q[p]])
 
-    def _joint_eval(self, j, x):
-        phi, Jx = np.empty(mk.JOINT_ROWS), np.empty((mk.JOINT_ROWS, 16))
-        mk.joint(x, j["c"], phi, Jx)
-        return phi[j["rows"]], Jx[j["rows"]]
+    def _joint_jacobians(self, j, X):
+        """Joint rows and Jacobians at the rows of X (k × nx), in one kernel call."""
+        nx = X.shape[1]
+        phi, Jx = np.empty((len(X), mk.JOINT_ROWS)), np.empty((len(X), mk.JOINT_ROWS, nx))
+        self._kind[j["body"]].joint_many(X, j["c"], phi, Jx)
+        return phi[:, j["rows"]], Jx[:, j["rows"]]
 
     def _joint_columns(self, j):
         """Columns of q that x depends on (−1: a coordinate fixed by a boundary condition),
-        and the linear map T (16 × 55) from (element coordinates, body coordinates) to x."""
+        and the linear map T from (element coordinates, body coordinates) to x."""
         r, p = self.body_slice(j["body"])
+        nb = p.stop - r.start
         cols = np.concatenate([j["red"], np.arange(r.start, p.stop)])
-        T = np.zeros((16, 55))
+        T = np.zeros((9 + nb, 48 + nb))
         T[:9, :48] = j["B"]
-        T[9:, 48:] = np.eye(7)
+        T[9:, 48:] = np.eye(nb)
         return cols, T
 
     def constraints(self, q, lam=None, hessian=False):
@@ -150,21 +185,21 @@ class Mechanism:
         Jv, Hv = [], []
         for j in self._joints:
             x = self._joint_x(j, q)
-            f, Jx = self._joint_eval(j, x)
-            phi[j["at"]] = f
-            Jv.append((Jx @ j["T"])[:, j["keep"]].ravel())
+            nx = len(x)
             if hessian:
                 # Σ λ_k ∂²Φ_k/∂x² by central differences of the exact Jacobian, in one call.
-                lj = lam[j["at"]]
                 h = 1e-7 * max(1.0, float(np.abs(x).max()))
-                X = x + np.vstack([h * np.eye(16), -h * np.eye(16)])
-                Jall = np.empty((32, mk.JOINT_ROWS, 16))
-                mk.joint_many(X, j["c"], np.empty((32, mk.JOINT_ROWS)), Jall)
-                dJ = Jall[:16, j["rows"]] - Jall[16:, j["rows"]]           # (k, row, a)
-                Hx = np.einsum("kra,r->ak", dJ, lj) / (2 * h)
+                f, Jall = self._joint_jacobians(j, x + np.vstack([np.zeros(nx), h * np.eye(nx), -h * np.eye(nx)]))
+            else:
+                f, Jall = self._joint_jacobians(j, x[None])
+            phi[j["at"]] = f[0]
+            Jv.append((Jall[0] @ j["T"])[:, j["keep"]].ravel())
+            if hessian:
+                dJ = Jall[1:nx + 1] - Jall[nx + 1:]                         # (k, row, a)
+                Hx = np.einsum("kra,r->ak", dJ, lam[j["at"]]) / (2 * h)
                 Hq = j["T"].T @ (0.5 * (Hx + Hx.T)) @ j["T"]
                 Hv.append(Hq[np.ix_(j["keep"], j["keep"])].ravel())
-        for k, row in enumerate(self._norm_rows):
+        for row, k in zip(self._norm_rows, self._normalised):
             p = q[self.body_slice(k)[1]]
             phi[row] = p @ p - 1.0
             Jv.append(2 * p)
@@ -174,15 +209,15 @@ class Mechanism:
         return phi, J, (np.concatenate(Hv) if hessian else None)
 
     def _bodies(self, q, v, acc, bp, gp, tangent, load=1.0):
-        """Body residual rows (Newton–Euler in Euler parameters) and their Newton block values."""
+        """Body residual rows (Newton–Euler) and their Newton block values."""
         r = np.zeros(self.n)
         values = []
         g = load * self.plate.gravity
-        F, Fq, Fv, Fa = np.empty(4), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
-        for k, b in enumerate(self.bodies):
+        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
             rs, ps = self.body_slice(k)
             r[rs] = b.mass * (acc[rs] - g)
-            mk.body_inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+            F, Fq, Fv, Fa = np.empty(o.n), np.empty((o.n, o.n)), np.empty((o.n, o.n)), np.empty((o.n, o.n))
+            o.inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
             r[ps] = F
             if tangent:
                 values += [np.full(3, bp * b.mass), (Fq + gp * Fv + bp * Fa).ravel()]
@@ -207,14 +242,14 @@ class Mechanism:
         return self.plate.damping_power(v[:self.np])
 
     def mass_matrix(self, q, v=None):
-        """∂(M q̈)/∂q̈ at (q, v): the plate's constant mass and each body's m I3 and
-        4 Gᵀ J G (singular along p, which pᵀp = 1 takes care of)."""
+        """∂(M q̈)/∂q̈ at (q, v): the plate's constant mass and each body's m I3 and rotational
+        mass (for Euler parameters 4 Gᵀ J G, singular along p, which pᵀp = 1 takes care of)."""
         v = np.zeros(self.n) if v is None else v
-        F, Fq, Fv, Fa = np.empty(4), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
         blocks = [self.plate.M]
-        for k, b in enumerate(self.bodies):
+        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
             _, ps = self.body_slice(k)
-            mk.body_inertia(q[ps].copy(), v[ps].copy(), np.zeros(4), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+            F, Fq, Fv, Fa = np.empty(o.n), np.empty((o.n, o.n)), np.empty((o.n, o.n)), np.empty((o.n, o.n))
+            o.inertia(q[ps].copy(), v[ps].copy(), np.zeros(o.n), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
             blocks += [sps.identity(3) * b.mass, sps.csr_matrix(Fa)]
         return sps.block_diag(blocks, format="csr")
 
@@ -235,9 +270,9 @@ class Mechanism:
         e = self.plate.energies(q[:self.np], v[:self.np])
         A = np.empty((3, 3))
         g = self.plate.gravity
-        for k, b in enumerate(self.bodies):
+        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
             rs, ps = self.body_slice(k)
-            rot = mk.body_frame(q[ps].copy(), v[ps].copy(), np.asarray(b.inertia, float), A)
+            rot = o.frame(q[ps].copy(), v[ps].copy(), np.asarray(b.inertia, float), A)
             e["kinetic"] += 0.5 * b.mass * float(v[rs] @ v[rs]) + rot
             e["external"] -= b.mass * float(g @ (q[rs] - np.asarray(b.position)))
         return e

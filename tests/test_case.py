@@ -173,6 +173,8 @@ BAD = [
      r"\[\[body\]\] #1 axis = \[0, 0, 0\]: expected a non-zero vector"),
     (toml(extra="[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.1, 0.1]\naxis = [0, 1, 0]\n"),
      r"axis is only used with joint = 'revolute'"),
+    (toml(extra='[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.1, 0.1]\norientation = "quaternion"\n'),
+     r"\[\[body\]\] #1 orientation = 'quaternion'.*euler-parameters.*cardan"),
 ]
 
 

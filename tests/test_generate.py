@@ -18,7 +18,8 @@ ROOT = Path(__file__).resolve().parents[1]
 # CSE makes a kernel dearer and fails here. Lower counts are welcome: update the budget.
 BUDGET = {"energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259,
           "strain_curvature": 64, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13,
-          "body_inertia": 836, "body_frame": 78, "joint": 2040}
+          "body_inertia": 836, "body_frame": 78, "joint": 2040,
+          "body_inertia_cardan": 2701, "body_frame_cardan": 104, "joint_cardan": 2137}
 
 
 @pytest.fixture(scope="module")

@@ -169,3 +169,58 @@ def test_modes_about_the_loaded_equilibrium_match_small_oscillations_about_it():
             t.append(s.t)
             z.append(mech.body_positions(s.u)[0, 2])
     assert abs(period(np.array(t), np.array(z)) / T - 1 - (2 * np.pi / 100) ** 2 / 12) < 2e-3
+
+
+def cardan_matrix(a):
+    c, s = np.cos(a), np.sin(a)
+    Rx = np.array([[1, 0, 0], [0, c[0], -s[0]], [0, s[0], c[0]]])
+    Ry = np.array([[c[1], 0, s[1]], [0, 1, 0], [-s[1], 0, c[1]]])
+    Rz = np.array([[c[2], -s[2], 0], [s[2], c[2], 0], [0, 0, 1]])
+    return Rx @ Ry @ Rz
+
+
+def test_cardan_inertia_force_is_eulers_equations():
+    J = np.array([0.3, 0.5, 0.9])
+    a, ad, add = np.array([0.3, -0.5, 0.8]), np.array([0.7, 0.2, -1.1]), np.array([-0.4, 0.9, 0.3])
+
+    def omega(t):                       # body-frame angular velocity along α(t), numerically
+        h = 1e-6
+        A = cardan_matrix(a + ad * t + add * t**2 / 2)
+        Ad = (cardan_matrix(a + ad * (t + h) + add * (t + h) ** 2 / 2)
+              - cardan_matrix(a + ad * (t - h) + add * (t - h) ** 2 / 2)) / (2 * h)
+        W = A.T @ Ad
+        return np.array([W[2, 1], W[0, 2], W[1, 0]])
+
+    w = omega(0.0)
+    wd = (omega(1e-4) - omega(-1e-4)) / 2e-4
+    B = np.empty((3, 3))                # ∂ω'/∂α̇, column by column
+    for k in range(3):
+        h = 1e-6
+        Ad = (cardan_matrix(a + h * np.eye(3)[k]) - cardan_matrix(a - h * np.eye(3)[k])) / (2 * h)
+        W = cardan_matrix(a).T @ Ad
+        B[:, k] = [W[2, 1], W[0, 2], W[1, 0]]
+    expected = B.T @ (J * wd + np.cross(w, J * w))
+    F = np.empty(3)
+    mk.body_inertia_cardan(a, ad, add, J, F, np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3)))
+    assert np.abs(F - expected).max() < 1e-6 * np.abs(expected).max()
+
+
+def test_cardan_and_euler_parameter_bodies_move_alike():
+    import dataclasses
+
+    from ancf.case import Mesh, load_case
+    from ancf.solvers import single_thread_blas
+    case = load_case("loaded_plate")
+    case = dataclasses.replace(case, mesh=Mesh(3, 2))
+    final = {}
+    for kind in ("euler-parameters", "cardan"):
+        c = dataclasses.replace(case, bodies=tuple(dataclasses.replace(b, orientation=kind) for b in case.bodies))
+        mech = Mechanism.from_case(c)
+        integ = Integrator(mech, 2e-3, 0.8, tol=1e-10)
+        s = integ.initial_state()
+        with single_thread_blas():
+            for _ in range(60):
+                s = integ.advance(s, 2e-3)
+        final[kind] = mech.body_positions(s.u)[0]
+    assert np.abs(final["cardan"] - final["euler-parameters"]).max() < 1e-6
+    assert final["cardan"][2] < 0.0187 - 0.02           # and both have moved
