@@ -145,29 +145,50 @@ def joint_kernel(kind):
     return kernel
 
 
-def multibody_kernels():
-    out = []
-    for kind in ORIENTATIONS:
-        out += body_kernels(kind) + [joint_kernel(kind)]
-    return out
+def _plate_group(norm):
+    return energy_kernels(norm) + [strain_kernel(norm), hermite_kernel(), rigidity_kernel()] + mass_kernels()
 
 
-def plate_spec(options=None):
-    """Everything the plate template renders, as plain data."""
+# Independent pieces of the derivation, dearest first, so that a pool of workers
+# (one per core) finishes them together.
+_TASKS = (("multibody", body_kernels, ("cardan",)), ("multibody", joint_kernel, ("euler-parameters",)),
+          ("multibody", joint_kernel, ("cardan",)), ("kernels", _plate_group, None),
+          ("multibody", body_kernels, ("euler-parameters",)))
+
+
+def _run(task, norm):
+    _, fn, args = task
+    out = fn(*(args if args is not None else (norm,)))
+    return out if isinstance(out, list) else [out]
+
+
+def plate_spec(options=None, workers=1):
+    """Everything the templates render, as plain data; `workers` > 1 derives the
+    independent kernels in that many processes (the result is the same)."""
     opts = {**DEFAULT_OPTIONS, **(options or {})}
     norm = opts["curvature_normalization"]
     if norm not in strain.NORMALIZATIONS:
         raise ValueError(f"curvature_normalization {norm!r}: expected one of {strain.NORMALIZATIONS}")
-    kernels = energy_kernels(norm) + [strain_kernel(norm), hermite_kernel(), rigidity_kernel()]
-    kernels += mass_kernels()
+    if workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(workers) as pool:
+            results = list(pool.map(_run, _TASKS, [norm] * len(_TASKS)))
+    else:
+        results = [_run(t, norm) for t in _TASKS]
+    groups = {"kernels": [], "multibody": []}
+    for (group, _, _), kernels in zip(_TASKS, results):
+        groups[group] += kernels
+    order = {"kernels": None, "multibody": [f"{k}{s}" for s, _ in ORIENTATIONS.values()
+                                            for k in ("body_inertia", "body_frame", "joint")]}
+    multibody = {k["name"]: k for k in groups["multibody"]}
     return {
         "options": opts,
         "n_local": 15,
         "n_params": 5,
         "orders": [list(o) for o in hermite.LOCAL_VECTOR_ORDERS],
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
-        "kernels": {k["name"]: k for k in kernels},
-        "multibody": {k["name"]: k for k in multibody_kernels()},
+        "kernels": {k["name"]: k for k in groups["kernels"]},
+        "multibody": {name: multibody[name] for name in order["multibody"]},
         "orientations": [{"kind": kind, "suffix": sfx, "n": n} for kind, (sfx, n) in ORIENTATIONS.items()],
         # Exact rationals of the damping model's auxiliary problem (sect. 4.1).
         "constants": {"mass_coefficient": _fraction(damping.mass_coefficient()),

@@ -1,4 +1,5 @@
 """The work behind `ancf run | static | modes`, for the command line and for Python."""
+import contextlib
 import math
 import time
 from pathlib import Path
@@ -22,8 +23,25 @@ def _base_summary(case, command):
     return {"command": command, "case": case.source, "title": case.title}
 
 
+@contextlib.contextmanager
+def _summary_on_failure(case, command, out):
+    """A command that fails still leaves DIR/summary.json, saying where and why."""
+    try:
+        yield
+    except SimulationError as err:
+        summary = _base_summary(case, command)
+        summary.update(status="failed", error=str(err))
+        write_summary(out, summary)
+        raise
+
+
 def static(case, out="out", progress=True):
     """Static equilibrium under the dead loads; writes DIR/summary.json."""
+    with _summary_on_failure(case, "static", out):
+        return _static(case, out, progress)
+
+
+def _static(case, out, progress):
     model = system_of(case)
     s = case.solver
     t0 = time.perf_counter()
@@ -32,7 +50,7 @@ def static(case, out="out", progress=True):
         result = solve_static(model, s.load_steps, s.tol, s.max_iter, log=log)
     x = model.full(result.u)
     summary = _base_summary(case, "static")
-    summary.update(points=point_records(model, case.output.points, x), bodies=body_records(model, result.u),
+    summary.update(status="ok", points=point_records(model, case.output.points, x), bodies=body_records(model, result.u),
                    load_steps=result.load_steps, iterations=result.iterations,
                    wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
     if case.output.vtk_every:
@@ -43,6 +61,11 @@ def static(case, out="out", progress=True):
 
 def modes(case, out="out", progress=True):
     """Natural frequencies about the undeformed plate or the static equilibrium."""
+    with _summary_on_failure(case, "modes", out):
+        return _modes(case, out, progress)
+
+
+def _modes(case, out, progress):
     model = system_of(case)
     t0 = time.perf_counter()
     u, lam = None, None
@@ -54,7 +77,7 @@ def modes(case, out="out", progress=True):
     result = natural_modes(model, case.modes.count, u, lam)
     x = model.full(model.q0() if u is None else u)
     summary = _base_summary(case, "modes")
-    summary.update(points=point_records(model, case.output.points, x),
+    summary.update(status="ok", points=point_records(model, case.output.points, x),
                    bodies=body_records(model, model.q0() if u is None else u), about=case.modes.about,
                    frequencies_hz=result.frequencies_hz.tolist(), wall_time_s=time.perf_counter() - t0)
     if case.output.vtk_every:
@@ -96,12 +119,15 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
             for n in range(1, n_steps + 1):
                 h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
                 state = integ.advance(state, h)
-                if n % every == 0 or n == n_steps:
-                    rec.record(state.t, state.u, integ.energies(state))
+                if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0):
+                    rec.record(state.t, state.u, integ.energies(state), n)
                 if bar:
                     bar.update()
     except SimulationError as err:
         error = f"{err}. Output up to t = {state.t:.6g} s is in {Path(out)}"
+    except Exception as err:  # a fault of ours: still keep what was written, and say so
+        error = (f"unexpected {type(err).__name__} at t = {state.t:.6g} s: {err}. "
+                 f"Output up to there is in {Path(out)}")
     finally:
         if bar:
             bar.close()

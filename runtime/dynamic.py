@@ -78,7 +78,7 @@ class Integrator:
         if self.newton not in ("full", "modified"):
             raise ValueError(f"newton = {self.newton!r}: expected full or modified")
         self.am, self.af, self.gamma, self.beta = coefficients(self.method, self.rho_inf)
-        self._solve = None
+        self._solve, self._solve_bp = None, None
         self._length = self.model.length
         self._solver = DirectSolver(symmetric=self.model.symmetric and self.model.m == 0)
 
@@ -109,7 +109,10 @@ class Integrator:
         bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂q
         gp = gamma / (beta * h)                     # ∂v/∂q
         full = self.newton == "full"
+        if self._solve is not None and self._solve_bp != bp:
+            self._solve = None          # a factorisation made for another step size
         res_norm, scale, previous, cons = np.inf, 1.0, np.inf, 0.0
+        finite = True
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
             need_tangent = full or self._solve is None
@@ -120,11 +123,19 @@ class Integrator:
             cons = float(np.linalg.norm(res.phi)) if len(res.phi) else 0.0
             scale = res.scale
             if not (np.isfinite(res_norm) and np.isfinite(cons)):
+                finite = False
                 break
             if res_norm <= self.tol * scale and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power)
             if need_tangent:
-                self._solve = self._solver.factorize(newton_matrix(res, bp))
+                try:
+                    self._solve = self._solver.factorize(newton_matrix(res, bp))
+                except (RuntimeError, np.linalg.LinAlgError) as err:
+                    self._solve = None
+                    raise SimulationError(
+                        f"the Newton matrix is singular in step t = {s.t:.6g} -> {s.t + h:.6g} s ({err}); "
+                        "check the boundary conditions and joints (a body needs its joint to hold it)") from None
+                self._solve_bp = bp
                 self.timing.factorizations += 1
                 self.timing.factorization += time.perf_counter() - tb
                 tb = time.perf_counter()
@@ -147,6 +158,10 @@ class Integrator:
             previous = res_norm
         self.timing.total += time.perf_counter() - t0
         self._solve = None
+        if not finite:
+            raise SimulationError(
+                f"Newton diverged in step t = {s.t:.6g} -> {s.t + h:.6g} s: the residual is not finite "
+                f"at iteration {it}")
         raise SimulationError(
             f"Newton did not converge in step t = {s.t:.6g} -> {s.t + h:.6g} s: residual {res_norm:.3e} "
             f"after {self.max_iter} iterations (tolerance {self.tol * scale:.3e}"

@@ -69,7 +69,7 @@ def derive_spec(root, options, log=print):
         raise GenerateError(f"deriving the kernels needs SymPy and Jinja2 ({err}): "
                             "pip install 'ancf[derive]'") from None
     t0 = time.perf_counter()
-    spec = plate_spec(options)
+    spec = plate_spec(options, workers=min(2, os.cpu_count() or 1))
     log(f"derived the plate kernels in {time.perf_counter() - t0:.1f} s")
     cache.parent.mkdir(exist_ok=True)
     cache.write_text(json.dumps(spec))

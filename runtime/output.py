@@ -86,9 +86,9 @@ class Recorder:
             self._body_rows.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"])
         self.vtk_every = vtk_every
         self.times, self.positions = [], []
-        self.count = 0
 
-    def record(self, t, u, energies):
+    def record(self, t, u, energies, step=0):
+        """One row at time t; a VTK frame too when `step` is a multiple of vtk_every."""
         x = self.model.full(u)
         pos = (self.P @ x).reshape(-1, 3)
         self.times.append(t)
@@ -101,9 +101,8 @@ class Recorder:
         if self._bodies:
             self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in self.model.body_positions(u).ravel()])
             self._bf.flush()
-        if self.vtk and self.count % self.vtk_every == 0:
+        if self.vtk and step % self.vtk_every == 0:
             self.vtk.write(t, x)
-        self.count += 1
 
     def close(self):
         self._pf.close()

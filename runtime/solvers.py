@@ -190,7 +190,8 @@ class ModalResult:
 
 
 def natural_modes(model, count=6, u=None, lam=None):
-    """Lowest natural frequencies about the state u (default: the undeformed plate).
+    """Lowest natural frequencies about the state u (default: the undeformed plate);
+    negative values are unstable modes (ω² < 0), reported as −√|ω²|/2π.
 
     With constraints (a Mechanism) the problem is reduced to the null space of Φ_q, with
     the constraint forces λ of that state in the stiffness (Σ λ_k ∂²Φ_k).
@@ -209,8 +210,9 @@ def natural_modes(model, count=6, u=None, lam=None):
         K, M = Z.T @ K.toarray() @ Z, Z.T @ M.toarray() @ Z
         K, M = 0.5 * (K + K.T), 0.5 * (M + M.T)
     n = K.shape[0]
-    count = min(count, n)
-    if n <= 2000:
+    if count > n:
+        raise SimulationError(f"[modes] count = {count}: the model has only {n} degrees of freedom")
+    if n <= 2000 or Z is not None:
         Kd = K if isinstance(K, np.ndarray) else K.toarray()
         Md = M if isinstance(M, np.ndarray) else M.toarray()
         w2, X = sla.eigh(Kd, Md, subset_by_index=[0, count - 1])
@@ -221,5 +223,7 @@ def natural_modes(model, count=6, u=None, lam=None):
         w2, X = w2[order], X[:, order]
     if Z is not None:
         X = Z @ X
-    freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+    # An unstable state (buckled, or a tangent gone wrong) shows as a negative frequency
+    # rather than being clipped to zero.
+    freq = np.sign(w2) * np.sqrt(np.abs(w2)) / (2 * np.pi)
     return ModalResult(freq, X.T)

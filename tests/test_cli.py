@@ -142,3 +142,16 @@ def test_fit_commands(tmp_path, capsys):
     assert main(["fit-modulus", "--frequency", "2.02", "--length", "0.4", "--thickness", "4e-4",
                  "--density", "7554"]) == 0
     assert "(189 GPa)" in capsys.readouterr().out
+
+
+def test_failed_static_and_modes_leave_a_summary(tmp_path):
+    path = tmp_path / "bad.toml"
+    text = open(load_case("free_plate").source).read()
+    path.write_text(text.replace("t_end = 1.0", "t_end = 1.0\nmax_iter = 1\ntol = 1e-15\nload_steps = 1"))
+    assert main(["static", str(path), "--out", str(tmp_path / "s"), "--quiet"]) == 1
+    s = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert s["status"] == "failed" and "static: Newton did not converge" in s["error"]
+    path.write_text(text.replace("[output]", "[modes]\ncount = 100000\n\n[output]"))
+    assert main(["modes", str(path), "--out", str(tmp_path / "m"), "--quiet"]) == 1
+    s = json.loads((tmp_path / "m" / "summary.json").read_text())
+    assert "[modes] count = 100000: the model has only 216 degrees of freedom" in s["error"]
