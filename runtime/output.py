@@ -116,7 +116,7 @@ class Recorder:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        if not self.times:
+        if not self.times or not self.points:
             return None
         t = np.array(self.times)
         d = np.array(self.positions) - self.ref[None]
