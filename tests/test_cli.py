@@ -155,3 +155,24 @@ def test_failed_static_and_modes_leave_a_summary(tmp_path):
     assert main(["modes", str(path), "--out", str(tmp_path / "m"), "--quiet"]) == 1
     s = json.loads((tmp_path / "m" / "summary.json").read_text())
     assert "[modes] count = 100000: the model has only 216 degrees of freedom" in s["error"]
+
+
+def test_papers_damping_chain_predicts_the_plates_decay(tmp_path, capsys):
+    # The plate with Table I's air drag (Q_d = S̄ᵀ f per element) against the paper's
+    # one-d.o.f. reduction: β1 = α1/μ, β2 = 0.74 α2/μ (eq. 36) in the Van der Pol amplitude
+    # law must predict the tip's peaks, here from 7 cm down to about 1.4 cm.
+    from ancf.identify import peaks, van_der_pol_amplitude
+    path = tmp_path / "drag.toml"
+    path.write_text(open(load_case("free_plate_drag").source).read().replace("t_end = 8.0", "t_end = 6.0"))
+    out = tmp_path / "o"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    data = np.loadtxt(out / "points.csv", delimiter=",", skiprows=1)
+    tp, A = peaks(data[:, 0], data[:, 3])
+    omega0 = np.pi / np.mean(np.diff(tp))
+    mu = 7554 * 4e-4
+    predicted = van_der_pol_amplitude(tp - tp[0], A[0], omega0, 0.53 / mu, 876 / 1183 * 3.61 / mu)
+    assert A[-1] < 0.3 * A[0] and np.abs(predicted / A - 1).max() < 0.1
+    # and the fit recovers a law that follows the decay closely
+    assert main(["fit-damping", str(out / "points.csv"), "--mu", str(mu)]) == 0
+    text = capsys.readouterr().out
+    assert float(text.split("rms misfit ")[1].split(")")[0]) < 0.02 * A[0]
