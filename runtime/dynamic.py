@@ -59,6 +59,7 @@ class State:
     lam: np.ndarray       # Lagrange multipliers
     dissipated: float = 0.0
     damping_power: float = 0.0
+    scale: float = 1e-300  # force scale of this (converged) state, for the next step's test
 
 
 @dataclass
@@ -88,7 +89,8 @@ class Integrator:
         u = m.q0() if u is None else np.array(u, dtype=float)
         v = np.zeros(m.n) if v is None else np.array(v, dtype=float)
         acc, lam, power = m.initial_acceleration(u, v)
-        return State(t, u, v, acc, acc.copy(), lam, 0.0, power)
+        scale = m.residual(u, v, acc, lam, 0.0, 0.0, tangent=False).scale
+        return State(t, u, v, acc, acc.copy(), lam, 0.0, power, scale)
 
     def energies(self, s):
         """Kinetic, strain, external (dead-load potential) and dissipated energy, and their sum."""
@@ -111,7 +113,7 @@ class Integrator:
         full = self.newton == "full"
         if self._solve is not None and self._solve_bp != bp:
             self._solve = None          # a factorisation made for another step size
-        res_norm, scale, previous, cons = np.inf, 1.0, np.inf, 0.0
+        res_norm, scale, previous, cons, last_dn = np.inf, 1.0, np.inf, 0.0, np.inf
         finite = True
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
@@ -121,12 +123,14 @@ class Integrator:
             self.timing.assembly += tb - ta
             res_norm = float(np.linalg.norm(res.r))
             cons = float(np.linalg.norm(res.phi)) if len(res.phi) else 0.0
-            scale = res.scale
+            # The scale comes from the last converged state and the applied loads, not from
+            # this iterate, whose own internal forces could be anything.
+            scale = max(s.scale, res.external)
             if not (np.isfinite(res_norm) and np.isfinite(cons)):
                 finite = False
                 break
             if res_norm <= self.tol * scale and cons <= self.tol * self._length:
-                return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power)
+                return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power, res.scale)
             if need_tangent:
                 try:
                     self._solve = self._solver.factorize(newton_matrix(res, bp))
@@ -149,10 +153,18 @@ class Integrator:
             a = a + (1 - af) / (1 - am) * bp * du
             if len(res.phi):
                 lam = lam + bp * sol[n:]
-            if float(np.linalg.norm(du)) <= self.tol * self._length and cons <= self.tol * self._length:
-                # The residual of a stiff plate has a round-off floor far above tol·|F|; an
-                # increment this small (tol times the plate's size) is converged all the same.
-                return self._accept(s, h, u, v, acc, a, lam, it, t0, None)
+            # The residual of a stiff plate has a round-off floor far above tol·|F|; an
+            # increment this small (tol times the plate's size) is converged all the same. A
+            # step on a reused factorisation converges only linearly: its error is
+            # |du|·rate/(1 − rate), with the rate measured from the last two increments.
+            dn = float(np.linalg.norm(du))
+            if need_tangent:
+                error = dn
+            else:   # no rate yet on the first reused step, so no estimate
+                error = dn * dn / (last_dn - dn) if np.isfinite(last_dn) and dn < last_dn else np.inf
+            if error <= self.tol * self._length and cons <= self.tol * self._length:
+                return self._accept(s, h, u, v, acc, a, lam, it, t0, None, res.scale)
+            last_dn = dn
             if not full and (it % 8 == 0 or res_norm >= previous):
                 self._solve = None      # modified Newton converging slowly: refresh the tangent
             previous = res_norm
@@ -167,13 +179,14 @@ class Integrator:
             f"after {self.max_iter} iterations (tolerance {self.tol * scale:.3e}"
             + (f"; constraint violation {cons:.3e} m" if cons else "") + ")")
 
-    def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power):
+    def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power, scale):
         if power is None:
             power = self.model.damping_power(v)
         self.timing.iterations += iterations
         self.timing.steps += 1
         self.timing.total += time.perf_counter() - t0
-        return State(s.t + h, u, v, acc, a, lam, s.dissipated + 0.5 * h * (s.damping_power + power), power)
+        return State(s.t + h, u, v, acc, a, lam, s.dissipated + 0.5 * h * (s.damping_power + power), power,
+                     scale)
 
     def advance(self, s, h, depth=0):
         """A step of h, halved (up to three times) where Newton fails.

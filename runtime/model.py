@@ -28,8 +28,9 @@ class Residual:
     phi: np.ndarray          # constraint values Φ(q)
     A: object                # β′ M + γ′ C + K (+ constraint Hessian term), sparse, or None
     J: object                # Φ_q, sparse, or None when there are no constraints
-    scale: float             # force scale of the residual test
+    scale: float             # force scale of this iterate: max(|F|, |Q|, |M q̈|)
     power: float             # damping power Q_dᵀ v
+    external: float = 0.0    # |applied loads|: a scale that does not depend on the iterate
 
 
 @dataclass(frozen=True)
@@ -223,8 +224,9 @@ class PlateModel:
                 data += gp * C.data
             A = sps.csr_matrix((data, K.indices, K.indptr), shape=K.shape)
         F = load * self.F
-        scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
-        return Residual(Macc + Q + Qd - F, np.zeros(0), A, None, scale, float(Qd @ v))
+        external = float(np.linalg.norm(F))
+        scale = max(external, float(np.linalg.norm(Q)), float(np.linalg.norm(Macc)), 1e-300)
+        return Residual(Macc + Q + Qd - F, np.zeros(0), A, None, scale, float(Qd @ v), external)
 
     def mass_matrix(self, q=None):
         return self.M

@@ -236,7 +236,8 @@ class Mechanism:
             A = (sps.csr_matrix((P.data, P.indices, indptr), shape=(self.n, self.n))
                  + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern), shape=(self.n, self.n)))
         weights = [load * b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
-        return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power)
+        return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power,
+                        max(plate.external, *weights))
 
     def damping_power(self, v):
         return self.plate.damping_power(v[:self.np])

@@ -136,7 +136,9 @@ def _static_newton(model, q, lam, load, tol, max_iter, solver):
         cons = _norm(res.phi) if len(res.phi) else 0.0
         if not (np.isfinite(res_norm) and np.isfinite(cons)):
             return q, lam, False, it, res_norm
-        if res_norm <= tol * res.scale and cons <= tol * length:
+        # Measured against the applied loads: a scale taken from the iterate's own internal
+        # forces would call a wild iterate converged.
+        if res_norm <= tol * max(res.external, 1e-300) and cons <= tol * length:
             return q, lam, True, it - 1, res_norm
         s_c = float(np.median(np.abs(res.A.diagonal()))) or 1.0
         rhs = np.concatenate([res.r, s_c * res.phi]) if len(res.phi) else res.r

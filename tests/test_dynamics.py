@@ -44,7 +44,7 @@ def test_trapezoidal_limit_keeps_energy_and_the_modal_period(newton):
     # Trapezoidal period elongation is (ωh)²/12 = 0.033 % here.
     assert abs(period(t, z) / T - 1 - (2 * np.pi / 100) ** 2 / 12) < 2e-4
     if newton == "modified":
-        assert integ.timing.factorizations < 0.01 * integ.timing.steps   # the factorisation is reused
+        assert integ.timing.factorizations < 0.02 * integ.timing.steps   # the factorisation is reused
 
 
 @pytest.mark.parametrize("method,rho", [("generalized-alpha", 0.5), ("hht-alpha", 0.6)])
