@@ -108,7 +108,9 @@ def test_static_and_modes_of_the_loaded_plate(tmp_path):
     assert s["bodies"][0]["displacement"][2] < -0.2 and s["points"][0]["displacement"][2] < -0.2
     assert main(["modes", "loaded_plate", "--out", str(tmp_path / "m"), "--quiet"]) == 0
     f = json.loads((tmp_path / "m" / "summary.json").read_text())["frequencies_hz"]
-    assert 0.8 < f[0] < 0.95          # the weight brings the plate's 2.07 Hz down
+    # The weight brings the plate's 2.07 Hz down; about the loaded equilibrium it is the
+    # frequency of the run's swing (period 0.87 s, 1.15 Hz).
+    assert 1.1 < f[0] < 1.25
 
 
 def test_convergence_runs_each_mesh_and_plots(tmp_path):
