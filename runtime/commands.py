@@ -8,7 +8,7 @@ import numpy as np
 
 from ancf.dynamic import Integrator
 from ancf.model import PlateModel
-from ancf.output import Recorder, VTKSeries, body_records, point_records, write_summary
+from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
 
 
@@ -179,31 +179,12 @@ def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), 
         series.append((name, np.array(rows, dtype=float)))
     summary = _base_summary(case, "convergence")
     summary.update(meshes=results, points=results[-1]["points"], wall_time_s=time.perf_counter() - t0)
-    _plot_convergence(out / "convergence.png", series, case.output.points[0] if case.output.points else None,
-                      case.title or "")
+    if case.output.points:
+        p = case.output.points[0]
+        component_plot(out / "convergence.png", [(name, data[:, 0], data[:, 1:4]) for name, data in series],
+                       "{} (m)", f"{case.title or ''}: point ({p[0]:g}, {p[1]:g}) on each mesh")
     write_summary(out, summary)
     return summary
-
-
-def _plot_convergence(path, series, point, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    if point is None:
-        return
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
-    for name, data in series:
-        for c, ax in enumerate(axes):
-            ax.plot(data[:, 0], data[:, 1 + c], label=name)
-    for c, ax in enumerate(axes):
-        ax.set_ylabel(f"{'xyz'[c]} (m)")
-        ax.grid(True, alpha=0.3)
-    axes[0].set_title(f"{title}: point ({point[0]:g}, {point[1]:g}) on each mesh")
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 COMMANDS = {"run": run, "static": static, "modes": modes, "convergence": convergence}

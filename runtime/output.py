@@ -37,6 +37,26 @@ def write_summary(out, summary):
     return path
 
 
+def component_plot(path, series, ylabel, title):
+    """x, y and z of each (label, t, values (n, 3)) against time, one panel per component."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+    for label, t, values in series:
+        for c, ax in enumerate(axes):
+            ax.plot(t, values[:, c], label=label)
+    for c, ax in enumerate(axes):
+        ax.set_ylabel(ylabel.format("xyz"[c]))
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 class VTKSeries:
     """Deformed mid-surface frames (.vtu, via meshio) and a ParaView collection (.pvd)."""
 
@@ -113,26 +133,14 @@ class Recorder:
     def plot(self, title=""):
         """displacements.png (the points' displacements against time, as the paper's Fig. 9)
         and trajectory.png (their paths in space, as Fig. 8)."""
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
         if not self.times or not self.points:
             return None
         t = np.array(self.times)
         d = np.array(self.positions) - self.ref[None]
-        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
-        for c, ax in enumerate(axes):
-            for i, p in enumerate(self.points):
-                ax.plot(t, d[:, i, c], label=f"p = ({p[0]:g}, {p[1]:g})")
-            ax.set_ylabel(f"u{'xyz'[c]} (m)")
-            ax.grid(True, alpha=0.3)
-        axes[0].legend(fontsize=8)
-        axes[0].set_title(title)
-        axes[-1].set_xlabel("t (s)")
-        fig.tight_layout()
         path = self.out / "displacements.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points)],
+                       "u{} (m)", title)
+        import matplotlib.pyplot as plt
         # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
         pos = np.array(self.positions)
         fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))

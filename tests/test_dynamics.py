@@ -5,6 +5,7 @@ import pytest
 from ancf.dynamic import Integrator, coefficients
 from ancf.model import DampingModel, PlateModel
 from ancf.solvers import natural_modes
+from signals import period
 
 
 def strip(g=-1e-3, damping=None):
@@ -23,13 +24,6 @@ def integrate(model, dt, steps, **kw):
         z.append((P @ model.full(s.u))[2])
         energy.append(integ.energies(s))
     return integ, np.array(t), np.array(z), energy
-
-
-def period(t, z):
-    c = z - z.mean()
-    i = np.flatnonzero((c[:-1] < 0) & (c[1:] >= 0))
-    crossings = t[i] - c[i] * (t[i + 1] - t[i]) / (c[i + 1] - c[i])
-    return np.diff(crossings).mean()
 
 
 @pytest.mark.parametrize("newton", ["full", "modified"])

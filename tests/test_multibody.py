@@ -6,6 +6,7 @@ from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
 from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
+from signals import period
 
 rng = np.random.default_rng(11)
 
@@ -68,12 +69,6 @@ def test_joint_jacobians_are_exact(joint):
     fd = np.array([(mech.constraints(q + h * e)[0] - mech.constraints(q - h * e)[0]) / (2 * h)
                    for e in np.eye(mech.n)]).T
     assert np.abs(J.toarray() - fd).max() < 1e-7 * np.abs(fd).max()
-
-
-def period(t, z):
-    c = z - z.mean()
-    i = np.flatnonzero((c[:-1] < 0) & (c[1:] >= 0))
-    return np.diff(t[i] - c[i] * (t[i + 1] - t[i]) / (c[i + 1] - c[i])).mean()
 
 
 @pytest.mark.parametrize("joint", ["fixed", "spherical"])
