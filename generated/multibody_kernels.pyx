@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 3a5ed6a3ae1cb2516c70f1d03f333b8c13e9159a4e97256df6c0e69f6ab5817d
+# inputs: sha256 2f2d354c81fa9a99335cfea94b057d37f69b7cd52cbb45a905a2137172652218
 # operations: body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.
@@ -10,6 +10,7 @@ Bodies are described by their centre of mass and Euler parameters p (functions w
 suffix) or Cardan angles α (suffix _cardan); joints by the plate's position and slopes at
 the attachment point and the body's coordinates, x = (r_i, τ1, τ2, r_j, p or α). Calling convention: inputs, then caller-allocated outputs.
 """
+from cpython.pycapsule cimport PyCapsule_New
 from libc.math cimport cos, sin, sqrt
 
 JOINT_ROWS = 11
@@ -1876,6 +1877,16 @@ cdef inline void _joint_cardan(const double* x, const double* c, double* phi, do
 def _expect(name, shape, expected):
     if tuple(shape) != tuple(expected):
         raise ValueError(f"{name}: expected shape {tuple(expected)}, got {tuple(shape)}")
+
+
+# The body and joint kernels as C functions for the compiled step path (ancf.stepper).
+BODY_INERTIA = PyCapsule_New(<void*>_body_inertia, b"void (const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa)", NULL)
+
+JOINT = PyCapsule_New(<void*>_joint, b"void (const double* x, const double* c, double* phi, double* Jx)", NULL)
+
+BODY_INERTIA_CARDAN = PyCapsule_New(<void*>_body_inertia_cardan, b"void (const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa)", NULL)
+
+JOINT_CARDAN = PyCapsule_New(<void*>_joint_cardan, b"void (const double* x, const double* c, double* phi, double* Jx)", NULL)
 
 
 def body_inertia(const double[::1] p, const double[::1] pd, const double[::1] pdd,

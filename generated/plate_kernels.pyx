@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 8d055f3272acfa096aed3826429b5b8e94d3d54d4db89c1aa43eecf08e25860d
+# inputs: sha256 c8ea3b314de620651441cc439939f6bf5979393f18adce926070cbb686a9cb97
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -11,6 +11,7 @@ local vectors q = B e at the Gauss points by sum factorisation over the Kronecke
 structure S_ij = s_i(p1) s_j(p2), evaluates the energy density there, and scatters
 Bᵀ ∂W (and Bᵀ ∂²W B) back. Calling convention: inputs, then caller-allocated outputs.
 """
+from cpython.pycapsule cimport PyCapsule_New
 from cython.parallel cimport prange
 
 from libc.math cimport sqrt
@@ -1108,6 +1109,10 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
                 K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
                 K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+# The element loop as a C function for the compiled step path (ancf.stepper).
+ELEMENT_KERNEL = PyCapsule_New(<void*>_element, b"void (const double* e, const double* A, const double* wA, int n1, const double* B, const double* wB, int n2, const double* P, int mode, double* U, double* Q, double* K)", NULL)
 
 
 def _expect(name, shape, expected):

@@ -32,3 +32,52 @@ class Assembler:
     def matrix(self, blocks):
         data = np.bincount(self._mat_pos, weights=blocks.ravel()[self._mat_keep], minlength=self.nnz)
         return sps.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+
+class StorageMap:
+    """Where each element matrix entry goes in a solver's storage of the reduced matrix: an
+    index (ne, n, n) into dense (column-major), banded (LAPACK general band layout, in a
+    bandwidth-reducing order) or sparse (the assembler's CSR values) storage, −1 where an
+    entry is dropped (an eliminated coordinate, or the lower triangle nobody reads).
+
+    `kind` is chosen by size: dense while the band saves nothing, banded while its
+    factorisation stays cheap, sparse (a Python factoriser, `factorize(values) -> solve`)
+    beyond.
+    """
+
+    def __init__(self, assembler, dofs, reduced, kind=None, factorize=None):
+        from ancf.solvers import BAND_FLOPS_LIMIT, DENSE_LIMIT, band_ordering
+        n, a = assembler.n, assembler
+        r = reduced[dofs]                                             # (ne, k)
+        ne, k = r.shape
+        rows = np.broadcast_to(r[:, :, None], (ne, k, k)).ravel()[a._mat_keep]
+        cols = np.broadcast_to(r[:, None, :], (ne, k, k)).ravel()[a._mat_keep]
+        kd, perm = band_ordering(a.indptr, a.indices, n)
+        if kind is None:
+            banded_cost, dense_cost = n * (kd + 1) ** 2, n ** 3 / 3
+            kind = ("banded" if banded_cost < min(0.5 * dense_cost, BAND_FLOPS_LIMIT) else
+                    "dense" if n <= DENSE_LIMIT else "sparse")
+        positions = np.full(ne * k * k, -1, dtype=np.int64)
+        self.kd, self.perm, self.factorize = 0, np.arange(n), None
+        if kind == "dense":
+            positions[a._mat_keep] = rows + cols * n
+            self.size = n * n
+        elif kind == "banded":
+            inv = np.empty_like(perm)
+            inv[perm] = np.arange(n)
+            pi, pj = inv[rows], inv[cols]
+            ldab = 3 * kd + 1
+            positions[a._mat_keep] = (2 * kd + pi - pj) + pj * ldab
+            self.kd, self.perm, self.size = kd, np.ascontiguousarray(perm, dtype=np.int64), ldab * n
+        elif kind == "sparse":
+            import scipy.sparse as sps
+            positions[a._mat_keep] = a._mat_pos
+            self.size = a.nnz
+
+            def factorize_values(values, _solver=factorize):
+                return _solver(sps.csr_matrix((values, a.indices, a.indptr), shape=(n, n)))
+            self.factorize = factorize_values
+        else:
+            raise ValueError(f"storage {kind!r}: expected dense, banded or sparse")
+        self.kind = kind
+        self.positions = positions.reshape(ne, k, k)

@@ -146,7 +146,7 @@ class Solver:
     t_end: float = 1.0
     rho_inf: float = 0.8
     load_steps: int = 10
-    newton: str = "full"
+    newton: str = "modified"  # reuse the Newton matrix while it contracts ('full': a fresh one every iteration)
     tol: float = 1e-8      # relative residual
     max_iter: int = 30
     gauss: int = 5

@@ -13,8 +13,26 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ancf.solvers import DirectSolver, SimulationError, newton_matrix
+from ancf.stepper import CONVERGED, NOT_FINITE, SINGULAR
+
+
+def _failure(kind, s, h, detail):
+    """The SimulationError of a step that failed: where, why, and what to look at."""
+    where = f"step t = {s.t:.6g} -> {s.t + h:.6g} s"
+    if kind == "singular":
+        return SimulationError(f"the Newton matrix is singular in {where} ({detail}); check the boundary "
+                               "conditions and joints (a body needs its joint to hold it)")
+    if kind == "not finite":
+        return SimulationError(f"Newton diverged in {where}: the residual is not finite at iteration {detail}")
+    res_norm, max_iter, tol, cons = detail
+    return SimulationError(f"Newton did not converge in {where}: residual {res_norm:.3e} after {max_iter} "
+                           f"iterations (tolerance {tol:.3e}" + (f"; constraint violation {cons:.3e} m" if cons else "")
+                           + ")")
 
 METHODS = ("generalized-alpha", "hht-alpha")
+NEWTON = ("full", "modified")
+# A reused Newton matrix is refreshed once an increment shrinks by less than this factor.
+MAX_RATE = 0.5
 
 
 def coefficients(method, rho_inf):
@@ -71,17 +89,22 @@ class Integrator:
     newton: str = "full"          # full | modified (reuse the factorisation)
     tol: float = 1e-8
     max_iter: int = 30
+    compiled: bool = True         # the compiled step (ancf.stepper); False: the Python reference
     timing: Timing = field(default_factory=Timing)
 
     def __post_init__(self):
         if not self.dt > 0:
             raise ValueError(f"dt = {self.dt}: must be positive")
-        if self.newton not in ("full", "modified"):
-            raise ValueError(f"newton = {self.newton!r}: expected full or modified")
+        if self.newton not in NEWTON:
+            raise ValueError(f"newton = {self.newton!r}: expected one of {', '.join(NEWTON)}")
         self.am, self.af, self.gamma, self.beta = coefficients(self.method, self.rho_inf)
         self._solve, self._solve_bp = None, None
         self._length = self.model.length
         self._solver = DirectSolver(symmetric=self.model.symmetric and self.model.m == 0)
+        self._stepper = None
+        if self.compiled:
+            from ancf.stepper import Stepper
+            self._stepper = Stepper(self.model.step_layout())
 
     def initial_state(self, u=None, v=None, t=0.0):
         """The state at t with the accelerations and multipliers the equations require."""
@@ -101,6 +124,8 @@ class Integrator:
 
     def step(self, s, h):
         """One step of size h from state s; returns the new state or raises SimulationError."""
+        if self._stepper is not None:
+            return self._compiled_step(s, h)
         m, am, af, gamma, beta = self.model, self.am, self.af, self.gamma, self.beta
         t0 = time.perf_counter()
         n = m.n
@@ -114,7 +139,7 @@ class Integrator:
         if self._solve is not None and self._solve_bp != bp:
             self._solve = None          # a factorisation made for another step size
         res_norm, scale, previous, cons, last_dn = np.inf, 1.0, np.inf, 0.0, np.inf
-        finite = True
+        finite, saved = True, None
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
             need_tangent = full or self._solve is None
@@ -123,6 +148,13 @@ class Integrator:
             self.timing.assembly += tb - ta
             res_norm = float(np.linalg.norm(res.r))
             cons = float(np.linalg.norm(res.phi)) if len(res.phi) else 0.0
+            if saved is not None and not res_norm < previous:
+                # An increment from a reused matrix made things worse (a large rotation
+                # turns the old membrane stiffness against the motion): take it back and
+                # refresh the matrix where the iterate was still good.
+                u, v, acc, a, lam, previous, last_dn = saved
+                self._solve, saved = None, None
+                continue
             # The scale comes from the last converged state and the applied loads, not from
             # this iterate, whose own internal forces could be anything.
             scale = max(s.scale, res.external)
@@ -136,13 +168,12 @@ class Integrator:
                     self._solve = self._solver.factorize(newton_matrix(res, bp))
                 except (RuntimeError, np.linalg.LinAlgError) as err:
                     self._solve = None
-                    raise SimulationError(
-                        f"the Newton matrix is singular in step t = {s.t:.6g} -> {s.t + h:.6g} s ({err}); "
-                        "check the boundary conditions and joints (a body needs its joint to hold it)") from None
+                    raise _failure("singular", s, h, err) from None
                 self._solve_bp = bp
                 self.timing.factorizations += 1
                 self.timing.factorization += time.perf_counter() - tb
                 tb = time.perf_counter()
+            saved = None if need_tangent else (u, v, acc, a, lam, res_norm, last_dn)
             rhs = np.concatenate([res.r, bp * res.phi]) if len(res.phi) else res.r
             sol = -self._solve(rhs)
             self.timing.solve += time.perf_counter() - tb
@@ -164,20 +195,37 @@ class Integrator:
                 error = dn * dn / (last_dn - dn) if np.isfinite(last_dn) and dn < last_dn else np.inf
             if error <= self.tol * self._length and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it, t0, None, res.scale)
-            last_dn = dn
-            if not full and (it % 8 == 0 or res_norm >= previous):
+            if not full and (it % 8 == 0 or (not need_tangent and np.isfinite(last_dn) and dn > MAX_RATE * last_dn)):
                 self._solve = None      # modified Newton converging slowly: refresh the tangent
+            last_dn = dn
             previous = res_norm
         self.timing.total += time.perf_counter() - t0
         self._solve = None
         if not finite:
-            raise SimulationError(
-                f"Newton diverged in step t = {s.t:.6g} -> {s.t + h:.6g} s: the residual is not finite "
-                f"at iteration {it}")
-        raise SimulationError(
-            f"Newton did not converge in step t = {s.t:.6g} -> {s.t + h:.6g} s: residual {res_norm:.3e} "
-            f"after {self.max_iter} iterations (tolerance {self.tol * scale:.3e}"
-            + (f"; constraint violation {cons:.3e} m" if cons else "") + ")")
+            raise _failure("not finite", s, h, it)
+        raise _failure("not converged", s, h, (res_norm, self.max_iter, self.tol * scale, cons))
+
+    def _compiled_step(self, s, h):
+        st, t0 = self._stepper, time.perf_counter()
+        before = (st.t_assembly, st.t_factor, st.t_solve, st.factorizations)
+        new = [np.empty_like(x) for x in (s.u, s.v, s.acc, s.a, s.lam)]
+        outcome, it = st.step(s.u, s.v, s.acc, s.a, s.lam, *new, h, self.am, self.af, self.gamma, self.beta,
+                              self.newton == "full", self.tol, self.max_iter, self._length, s.scale, MAX_RATE)
+        tm = self.timing
+        tm.assembly += st.t_assembly - before[0]
+        tm.factorization += st.t_factor - before[1]
+        tm.solve += st.t_solve - before[2]
+        tm.factorizations += st.factorizations - before[3]
+        if outcome == CONVERGED:
+            u, v, acc, a, lam = new
+            return self._accept(s, h, u, v, acc, a, lam, it, t0, st.power, st.scale)
+        tm.total += time.perf_counter() - t0
+        if outcome == SINGULAR:
+            raise _failure("singular", s, h, f"{st.storage} factorisation failed")
+        if outcome == NOT_FINITE:
+            raise _failure("not finite", s, h, it)
+        raise _failure("not converged", s, h, (st.res_norm, self.max_iter, self.tol * max(s.scale, st.external),
+                                               st.cons))
 
     def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power, scale):
         if power is None:

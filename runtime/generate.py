@@ -14,6 +14,8 @@ import sys
 import time
 from pathlib import Path
 
+from ancf.abi import SIGNATURES
+
 # Output file: (template, the spec's group of kernels it renders; None: all of them).
 TEMPLATES = {"plate_kernels.pyx": ("plate_kernels.pyx.jinja", "kernels"),
              "multibody_kernels.pyx": ("multibody_kernels.pyx.jinja", "multibody"),
@@ -99,10 +101,11 @@ def render(root, options=None, log=print):
     files = {}
     for out, (template, group) in TEMPLATES.items():
         sources = [(root / "templates" / n).read_bytes() for n in (template, "macros.jinja")]
-        digest = hashlib.sha256(b"".join(sources) + json.dumps(spec, sort_keys=True).encode()).hexdigest()
+        digest = hashlib.sha256(b"".join(sources) + json.dumps([spec, SIGNATURES], sort_keys=True).encode()
+                                ).hexdigest()
         files[out] = env.get_template(template).render(
             template=template, digest=digest, ops=ops_of[group] if group else ops,
-            max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **spec)
+            max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **SIGNATURES, **spec)
     files[OPTIONS_FILE] = json.dumps({"options": options, "operations": ops}, indent=2, sort_keys=True) + "\n"
     return files
 

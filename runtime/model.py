@@ -14,6 +14,7 @@ from ancf.element import PlateElement, gauss_rule, rigidities, shape_functions
 from ancf.mesh import NODAL, PlateMesh
 
 BOUNDARY_TYPES = ("clamped", "simply-supported")
+NEWTON_GAUSS = 4        # Gauss points per direction of modified Newton's matrix (at most)
 DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
 # Nodal types fixed by each condition, in [r, r_,1, r_,2, r_,12]: a clamped edge fixes
 # everything; a simply supported one fixes r and the slope along the edge.
@@ -230,6 +231,39 @@ class PlateModel:
 
     def mass_matrix(self, q=None):
         return self.M
+
+    def step_layout(self, storage=None, threads=None):
+        """What the compiled step (ancf.stepper.Stepper) needs of this plate: the element
+        kernel, the element-to-unknown map, tables, loads, damping and the Newton matrix's
+        storage (`storage`: dense | banded | sparse, default chosen by size)."""
+        import os
+
+        from ancf.assembly import StorageMap
+        from ancf.generated import plate_kernels
+        from ancf.solvers import DirectSolver
+        dofs, el, d = self.mesh.dofs, self.element, self.damping
+        red = np.ascontiguousarray(self.reduced[dofs])
+        return {"element": plate_kernels.ELEMENT_KERNEL, "n": self.n, "red": red,
+                "xfix": np.where(red < 0, self.x0[dofs], 0.0),
+                "ta": el.ta, "wa": el.wa, "tb": el.tb, "wb": el.wb, "params": el.params,
+                "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F),
+                "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
+                "damping": DAMPING_MODELS.index(d.model),
+                "damping_coefficients": (d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2),
+                "storage": StorageMap(self.assembler, dofs, self.reduced, storage,
+                                      DirectSolver(symmetric=self.symmetric).factorize),
+                "tangent_rule": self.newton_rule(),
+                "threads": int(threads or os.environ.get("OMP_NUM_THREADS") or os.cpu_count() or 1)}
+
+    def newton_rule(self):
+        """Gauss tables of modified Newton's matrix: 4 × 4 points where the residual has more.
+        The converged answer is the residual's; a 4 × 4 tangent contracts as fast as the 5 × 5
+        one (measured on the strip and the loaded plate) at 16/25 of the cost."""
+        el = self.element
+        if el.gauss <= NEWTON_GAUSS:
+            return el.ta, el.wa, el.tb, el.wb
+        low = PlateElement(el.a, el.b, el.h, el.params[:4], NEWTON_GAUSS)
+        return low.ta, low.wa, low.tb, low.wb
 
     def damping_power(self, v):
         return float(self.damping_force(v, jacobian=False)[0] @ v)

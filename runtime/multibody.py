@@ -88,7 +88,7 @@ class Mechanism:
             c1, c2 = _perpendicular_pair(b.axis)
             c = np.concatenate([b.offset, c1, c2, np.asarray(b.axis, float) / np.linalg.norm(b.axis)])
             rows = np.array(JOINT_ROWS[b.joint])
-            j = {"body": k, "dofs": mesh.dofs[e], "red": plate.reduced[mesh.dofs[e]],
+            j = {"body": k, "element": e, "dofs": mesh.dofs[e], "red": plate.reduced[mesh.dofs[e]],
                  "B": B, "c": c, "rows": rows, "at": row + np.arange(len(rows))}
             cols, j["T"] = self._joint_columns(j)
             j["keep"] = np.flatnonzero(cols >= 0)
@@ -238,6 +238,30 @@ class Mechanism:
         weights = [load * b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
         return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power,
                         max(plate.external, *weights))
+
+    def step_layout(self, storage=None, threads=None):
+        """The plate's layout for the compiled step, with the bodies and joints as its border."""
+        L = self.plate.step_layout(storage, threads)
+        kinds = list(ORIENTATIONS)
+        rows = [(j["element"], j["body"]) for j in self._joints for _ in j["rows"]]
+        rows += [(-1, k) for k in self._normalised]
+        ints = lambda x: np.ascontiguousarray(x, dtype=np.int64).reshape(-1)  # noqa: E731
+        L.update(
+            nb=self.n - self.np, m=self.m, gravity=tuple(self.plate.gravity),
+            kernels=[(mk.BODY_INERTIA, mk.JOINT), (mk.BODY_INERTIA_CARDAN, mk.JOINT_CARDAN)],
+            bstart=ints(self._start), bsize=ints([3 + o.n for o in self._kind]),
+            bkind=ints([kinds.index(b.orientation) for b in self.bodies]),
+            bmass=np.array([b.mass for b in self.bodies], float),
+            binertia=np.array([b.inertia for b in self.bodies], float).reshape(-1, 3),
+            bnormalised=ints(self._normalised), norm_row=ints(self._norm_rows),
+            jel=ints([j["element"] for j in self._joints]), jbody=ints([j["body"] for j in self._joints]),
+            jat=ints([j["at"][0] for j in self._joints]), jnrows=ints([len(j["rows"]) for j in self._joints]),
+            jrows=np.array([np.pad(j["rows"], (0, 6 - len(j["rows"]))) for j in self._joints],
+                           dtype=np.int64).reshape(-1, 6),
+            jB=np.array([j["B"] for j in self._joints], float).reshape(-1, 9, 48),
+            jc=np.array([j["c"] for j in self._joints], float).reshape(-1, 12),
+            rel=ints([r[0] for r in rows]), rbody=ints([r[1] for r in rows]))
+        return L
 
     def damping_power(self, v):
         return self.plate.damping_power(v[:self.np])

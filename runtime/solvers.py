@@ -22,6 +22,22 @@ DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is f
 BAND_FLOPS_LIMIT = 1e10  # banded Cholesky while n·(bandwidth+1)² stays below this
 
 
+def band_ordering(indptr, indices, n):
+    """(bandwidth, order) of a symmetric CSR pattern: the natural or the reverse
+    Cuthill–McKee order, whichever band is narrower."""
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+    rows = np.repeat(np.arange(n), np.diff(indptr))
+    pattern = sps.csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n, n))
+    best = None
+    for perm in (np.arange(n), reverse_cuthill_mckee(pattern, symmetric_mode=True)):
+        inv = np.empty_like(perm)
+        inv[perm] = np.arange(n)
+        bw = int(np.abs(inv[rows] - inv[indices]).max()) if len(rows) else 0
+        if best is None or bw < best[0]:
+            best = (bw, perm)
+    return best
+
+
 class DirectSolver:
     """Factorises a sequence of matrices of one sparsity pattern.
 
@@ -36,18 +52,11 @@ class DirectSolver:
         self._pattern = None
 
     def _analyse(self, A):
-        from scipy.sparse.csgraph import reverse_cuthill_mckee
         n = A.shape[0]
-        rows = np.repeat(np.arange(n), np.diff(A.indptr))
-        best = None
-        for perm in (np.arange(n), reverse_cuthill_mckee(A, symmetric_mode=True)):
-            inv = np.empty_like(perm)
-            inv[perm] = np.arange(n)
-            pi, pj = inv[rows], inv[A.indices]
-            bw = int(np.abs(pi - pj).max()) if len(pi) else 0
-            if best is None or bw < best[0]:
-                best = (bw, perm, pi, pj)
-        bw, perm, pi, pj = best
+        bw, perm = band_ordering(A.indptr, A.indices, n)
+        inv = np.empty_like(perm)
+        inv[perm] = np.arange(n)
+        pi, pj = inv[np.repeat(np.arange(n), np.diff(A.indptr))], inv[A.indices]
         upper = pi <= pj
         self._pattern = (A.indptr.copy(), A.indices.copy())
         self._band = (bw, perm, bw + pi[upper] - pj[upper], pj[upper], np.flatnonzero(upper))

@@ -1,0 +1,805 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
+"""The compiled generalized-α step (DESIGN.md section 4): Newton iterations, residuals, the
+Newton matrix and its factorisation in C.
+
+The generated kernels are called as C functions through their capsules (ancf.abi names
+them). The element loop scatters force and tangent straight into the solver's storage
+through an index map computed once (ancf.assembly.StorageMap): dense or banded LAPACK
+storage, or the values of a sparse pattern that a Python factoriser takes. Rigid bodies
+and constraint rows form a small border around the plate block,
+
+    [A  W] [x]   [f]        A: plate block, K + β′M + γ′C + Σλ∂²Φ (plate part)
+    [Wᵀ C] [z] = [g]        W: joint Hessian plate-body terms and β′Φ_qᵀ (plate rows)
+
+solved through the Schur complement C − Wᵀ A⁻¹ W, so the plate block keeps its band and
+is never densified. Python sets up and records; it does not iterate.
+"""
+from cpython.pycapsule cimport PyCapsule_GetPointer
+from cython.parallel cimport prange
+from libc.math cimport INFINITY, fabs, isfinite, sqrt
+from libc.string cimport memcpy, memset
+from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
+from scipy.linalg.cython_lapack cimport dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs
+
+import numpy as np
+
+from ancf import abi
+
+ctypedef void (*element_fn)(const double*, const double*, const double*, int, const double*, const double*,
+                            int, const double*, int, double*, double*, double*) noexcept nogil
+ctypedef void (*body_fn)(const double*, const double*, const double*, const double*, double*, double*,
+                         double*, double*) noexcept nogil
+ctypedef void (*joint_fn)(const double*, const double*, double*, double*) noexcept nogil
+
+# Storage kinds of the plate block (ancf.assembly.StorageMap.kind).
+STORAGE = ("dense", "banded", "sparse")
+# Damping models, in the order of ancf.model.DAMPING_MODELS.
+cdef enum:
+    D_NONE = 0
+    D_MASS = 1
+    D_QUADRATIC = 2
+    D_QUADRATIC_MASS = 3
+# Outcomes of a step.
+CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = 0, 1, 2, 3
+cdef int MAX_BODY = 7          # coordinates of one body: centre of mass + 4 Euler parameters
+cdef int MAX_X = 16            # joint variables: r_i, τ1, τ2, r_j, orientation
+cdef int JOINT_ROWS = 11       # rows of the generated joint kernel
+# Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
+cdef int MAX_SKIP = 8
+
+
+cdef inline double _now() noexcept nogil:
+    cdef timespec ts
+    clock_gettime(CLOCK_MONOTONIC, &ts)
+    return ts.tv_sec + 1e-9 * ts.tv_nsec
+
+
+cdef inline double _norm(const double* x, Py_ssize_t n) noexcept nogil:
+    cdef double s = 0.0
+    cdef Py_ssize_t i
+    for i in range(n):
+        s += x[i] * x[i]
+    return sqrt(s)
+
+
+cdef void* _kernel(capsule, str signature) except NULL:
+    return PyCapsule_GetPointer(capsule, signature.encode())
+
+
+cdef class Stepper:
+    """One system's compiled step; built from `system.step_layout()` (a dict of arrays)."""
+    # plate
+    cdef int n, ne, n1g, n2g, nthreads, par_min, damping
+    cdef element_fn element
+    cdef const long[:, ::1] red
+    cdef const double[:, ::1] xfix
+    cdef const double[:, :, ::1] ta, tb, tta, ttb
+    cdef const double[::1] wa, wb, twa, twb, params, F, sbar
+    cdef int n1t, n2t
+    cdef double[:, ::1] Qt
+    cdef const double[:, ::1] Me
+    cdef double alpha, a1, a2, b1, b2, area
+    cdef double[:, ::1] E, Ve, Ae, Qe
+    cdef double[:, :, ::1] Ke
+    # storage of the plate block
+    cdef readonly str storage
+    cdef int kind, kd, ldab
+    cdef const long[:, :, ::1] kmap
+    cdef const long[::1] perm
+    cdef double[::1] S, fac, tmp
+    cdef int[::1] ipiv
+    cdef bint chol
+    cdef object factorize_sparse, solve_sparse
+    # bodies and constraints: the border
+    cdef readonly int nb, m, nw, N
+    cdef int nbodies, njoints
+    cdef double[::1] g
+    cdef const long[::1] bstart, bsize, bkind
+    cdef const double[::1] bmass
+    cdef const double[:, ::1] binertia
+    cdef body_fn body[2]
+    cdef joint_fn joint[2]
+    cdef const long[::1] jel, jbody, jat, jnrows, nbody_norm, norm_row
+    cdef const long[:, ::1] jrows
+    cdef const double[:, :, ::1] jB
+    cdef const double[:, ::1] jc
+    cdef double[:, ::1] Jp, Jb          # per constraint row: 48 plate-element and MAX_BODY body columns
+    cdef const long[::1] rel, rbody     # per row: element (−1 none) and body
+    cdef double[::1] W, Cc, Y, Sig
+    cdef int[::1] sipiv
+    # the iteration
+    cdef double[::1] r, rQ, rM, rD, phi, rhs, saved
+    cdef double saved_norms[2]
+    cdef public double fac_bp
+    cdef public bint have_factor
+    cdef readonly double t_assembly, t_factor, t_solve
+    cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
+    cdef int fails, skip
+    cdef public object trace            # a list to append the iterations to, for diagnosis
+    cdef readonly double res_norm, cons, scale, external, power
+
+    def __init__(self, layout):
+        L = layout
+        self.element = <element_fn>_kernel(L["element"], abi.ELEMENT)
+        self.n, self.ne = L["n"], L["red"].shape[0]
+        self.red, self.xfix = L["red"], L["xfix"]
+        self.ta, self.wa, self.tb, self.wb, self.params = L["ta"], L["wa"], L["tb"], L["wb"], L["params"]
+        self.n1g, self.n2g = L["ta"].shape[1], L["tb"].shape[1]
+        # The Newton matrix's Gauss rule for modified Newton (default: the residual's).
+        self.tta, self.twa, self.ttb, self.twb = L.get("tangent_rule", (L["ta"], L["wa"], L["tb"], L["wb"]))
+        self.n1t, self.n2t = self.tta.shape[1], self.ttb.shape[1]
+        self.Me, self.F, self.sbar, self.area = L["Me"], L["F"], L["sbar"], L["area"]
+        self.damping = L["damping"]
+        self.alpha, self.a1, self.a2, self.b1, self.b2 = L["damping_coefficients"]
+        self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 64)
+        shape = (self.ne, 48)
+        self.E, self.Ve, self.Ae, self.Qe = (np.zeros(shape) for _ in range(4))
+        self.Ke = np.zeros((self.ne, 48, 48))
+        self.Qt = np.zeros(shape)
+        st = L["storage"]
+        self.storage, self.kind = st.kind, STORAGE.index(st.kind)
+        self.kmap, self.kd = st.positions, st.kd
+        self.perm = st.perm
+        self.ldab = 3 * st.kd + 1
+        self.S = np.zeros(st.size)
+        self.fac = np.zeros(st.size if self.kind != 2 else 1)
+        self.tmp = np.zeros(self.n)
+        self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
+        self.factorize_sparse = st.factorize
+        # border
+        self.nb, self.m = L.get("nb", 0), L.get("m", 0)
+        self.nw, self.N = self.nb + self.m, self.n + self.nb
+        self.nbodies = len(L.get("bstart", ()))
+        self.njoints = len(L.get("jel", ()))
+        empty_i, empty_d = np.zeros(0, dtype=np.int_), np.zeros(0)
+        self.g = np.array(L.get("gravity", (0.0, 0.0, 0.0)), dtype=float)
+        self.bstart = L.get("bstart", empty_i)
+        self.bsize = L.get("bsize", empty_i)
+        self.bkind = L.get("bkind", empty_i)
+        self.bmass = L.get("bmass", empty_d)
+        self.binertia = L.get("binertia", np.zeros((0, 3)))
+        self.nbody_norm = L.get("bnormalised", empty_i)
+        self.norm_row = L.get("norm_row", empty_i)
+        for k, (inertia, joint) in enumerate(L.get("kernels", ())):
+            self.body[k] = <body_fn>_kernel(inertia, abi.BODY_INERTIA)
+            self.joint[k] = <joint_fn>_kernel(joint, abi.JOINT)
+        self.jel = L.get("jel", empty_i)
+        self.jbody = L.get("jbody", empty_i)
+        self.jat = L.get("jat", empty_i)
+        self.jnrows = L.get("jnrows", empty_i)
+        self.jrows = L.get("jrows", np.zeros((0, 6), dtype=np.int_))
+        self.jB = L.get("jB", np.zeros((0, 9, 48)))
+        self.jc = L.get("jc", np.zeros((0, 12)))
+        self.rel = L.get("rel", empty_i)
+        self.rbody = L.get("rbody", empty_i)
+        self.Jp, self.Jb = np.zeros((self.m, 48)), np.zeros((self.m, MAX_BODY))
+        self.W, self.Y = np.zeros(max(self.n * self.nw, 1)), np.zeros(max(self.n * self.nw, 1))
+        self.Cc, self.Sig = np.zeros(max(self.nw * self.nw, 1)), np.zeros(max(self.nw * self.nw, 1))
+        self.sipiv = np.zeros(max(self.nw, 1), dtype=np.intc)
+        self.r, self.rQ, self.rM, self.rD = (np.zeros(self.N) for _ in range(4))
+        self.phi = np.zeros(max(self.m, 1))
+        self.rhs = np.zeros(self.n + self.nw)
+        self.saved = np.zeros(4 * self.N + self.m)
+        self.have_factor = False
+        self.fac_bp = 0.0
+
+    # ------------------------------------------------------------------ the plate
+    cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
+        cdef Py_ssize_t e, i
+        cdef long k
+        for e in range(self.ne):
+            for i in range(48):
+                k = self.red[e, i]
+                if k >= 0:
+                    self.E[e, i] = u[k]
+                    self.Ve[e, i] = v[k]
+                    self.Ae[e, i] = acc[k]
+                else:
+                    self.E[e, i] = self.xfix[e, i]
+                    self.Ve[e, i] = 0.0
+                    self.Ae[e, i] = 0.0
+
+    cdef void _elements(self, bint tangent, bint exact) noexcept nogil:
+        """Element forces (the residual's Gauss rule) into Qe and, with `tangent`, tangents into
+        Ke: from the same rule when `exact`, else from the Newton matrix's cheaper rule (its
+        forces are then discarded into Qt)."""
+        cdef Py_ssize_t e
+        cdef int ne = self.ne, threads = self.nthreads
+        cdef bint both = tangent and exact
+        if threads > 1 and ne >= (2 if tangent else self.par_min):
+            for e in prange(ne, num_threads=threads, schedule="static"):
+                self._element(e, tangent, both)
+        else:
+            for e in range(ne):
+                self._element(e, tangent, both)
+
+    cdef inline void _element(self, Py_ssize_t e, bint tangent, bint both) noexcept nogil:
+        cdef double* E = &self.E[e, 0]
+        self.element(E, &self.ta[0, 0, 0], &self.wa[0], self.n1g, &self.tb[0, 0, 0], &self.wb[0], self.n2g,
+                     &self.params[0], 2 if both else 1, NULL, &self.Qe[e, 0], &self.Ke[e, 0, 0] if both else NULL)
+        if tangent and not both:
+            self.element(E, &self.tta[0, 0, 0], &self.twa[0], self.n1t, &self.ttb[0, 0, 0], &self.twb[0], self.n2t,
+                         &self.params[0], 2, NULL, &self.Qt[e, 0], &self.Ke[e, 0, 0])
+
+    cdef double _damping(self, Py_ssize_t e, double* Qd, double* C) noexcept nogil:
+        """Q_d of element e (48) into Qd and, when C is not NULL, ∂Q_d/∂ė (48 × 48) added to C
+        times its weight C[0] (the caller's γ′ is folded in by the caller); returns nothing
+        useful (0)."""
+        cdef double vc[3]
+        cdef double u[3]
+        cdef double Mv[48]
+        cdef double speed = 0.0, c, f, dfd
+        cdef int i, j, k, l, d
+        cdef const double* ve = &self.Ve[e, 0]
+        if self.damping == D_NONE:
+            memset(Qd, 0, 48 * sizeof(double))
+            return 0.0
+        if self.damping == D_MASS or self.damping == D_QUADRATIC_MASS:
+            for i in range(48):
+                c = 0.0
+                for j in range(48):
+                    c = c + self.Me[i, j] * ve[j]
+                Mv[i] = c
+        if self.damping == D_MASS:
+            for i in range(48):
+                Qd[i] = self.alpha * Mv[i]
+            return 0.0
+        for d in range(3):
+            c = 0.0
+            for k in range(16):
+                c = c + self.sbar[k] * ve[3 * k + d]
+            vc[d] = c / self.area
+            speed += vc[d] * vc[d]
+        speed = sqrt(speed)
+        for d in range(3):
+            u[d] = vc[d] / speed if speed > 0 else 0.0
+        if self.damping == D_QUADRATIC:
+            f = self.a1 + self.a2 * speed
+            for k in range(16):
+                for d in range(3):
+                    Qd[3 * k + d] = self.sbar[k] * f * vc[d]
+        else:
+            f = self.b1 + self.b2 * speed
+            for i in range(48):
+                Qd[i] = f * Mv[i]
+        return f
+
+    cdef double _plate(self, const double* u, const double* v, const double* acc, double load, bint tangent,
+                       bint exact, double bp, double gp) noexcept nogil:
+        """Plate rows of the residual into rQ (internal), rM (mass), rD (damping); with
+        `tangent`, K + β′M + γ′C scattered into the storage S. Returns the damping power."""
+        cdef Py_ssize_t e, i, j, k, l
+        cdef long p
+        cdef double Qd[48]
+        cdef double f, power = 0.0, w
+        cdef double* K
+        self._gather(u, v, acc)
+        self._elements(tangent, exact)
+        memset(&self.rQ[0], 0, self.n * sizeof(double))
+        memset(&self.rM[0], 0, self.n * sizeof(double))
+        memset(&self.rD[0], 0, self.n * sizeof(double))
+        if tangent:
+            memset(&self.S[0], 0, self.S.shape[0] * sizeof(double))
+        for e in range(self.ne):
+            f = self._damping(e, Qd, NULL)
+            for i in range(48):
+                k = self.red[e, i]
+                if k < 0:
+                    continue
+                w = 0.0
+                for j in range(48):
+                    w = w + self.Me[i, j] * self.Ae[e, j]
+                self.rQ[k] += self.Qe[e, i]
+                self.rM[k] += w
+                self.rD[k] += Qd[i]
+            if not tangent:
+                continue
+            K = &self.Ke[e, 0, 0]
+            for i in range(48 * 48):
+                K[i] = K[i] + bp * (&self.Me[0, 0])[i]
+            if self.damping == D_MASS:
+                for i in range(48 * 48):
+                    K[i] = K[i] + gp * self.alpha * (&self.Me[0, 0])[i]
+            elif self.damping == D_QUADRATIC or self.damping == D_QUADRATIC_MASS:
+                self._damping_jacobian(e, f, gp, K)
+            for i in range(48):
+                for j in range(48):
+                    p = self.kmap[e, i, j]
+                    if p >= 0:
+                        self.S[p] += K[i * 48 + j]
+        for k in range(self.n):
+            power += self.rD[k] * v[k]
+        return power
+
+    cdef void _damping_jacobian(self, Py_ssize_t e, double f, double gp, double* K) noexcept nogil:
+        """γ′ ∂Q_d/∂ė of the quadratic drag (f = α1 + α2|v_C|) or the quadratic-mass model
+        (f = β1 + β2|v_C|), added to the element block K."""
+        cdef double vc[3]
+        cdef double un[3]
+        cdef double Mv[48]
+        cdef double speed = 0.0, c, s
+        cdef int i, j, k, l, d, dd
+        cdef const double* ve = &self.Ve[e, 0]
+        for d in range(3):
+            c = 0.0
+            for k in range(16):
+                c = c + self.sbar[k] * ve[3 * k + d]
+            vc[d] = c / self.area
+            speed += vc[d] * vc[d]
+        speed = sqrt(speed)
+        for d in range(3):
+            un[d] = vc[d] / speed if speed > 0 else 0.0
+        if self.damping == D_QUADRATIC:
+            # ∂f/∂v_C = f I + α2 |v_C| û ûᵀ, and v_C = S̄ ė / (ab).
+            for k in range(16):
+                for l in range(16):
+                    s = gp * self.sbar[k] * self.sbar[l] / self.area
+                    for d in range(3):
+                        for dd in range(3):
+                            c = self.a2 * speed * un[d] * un[dd]
+                            if d == dd:
+                                c = c + f
+                            K[(3 * k + d) * 48 + 3 * l + dd] += s * c
+        else:
+            # (β1 + β2|v_C|) M + β2 (M ė) ⊗ (û S̄)/(ab)
+            for i in range(48):
+                c = 0.0
+                for j in range(48):
+                    c = c + self.Me[i, j] * ve[j]
+                Mv[i] = c
+            for i in range(48):
+                for j in range(48):
+                    K[i * 48 + j] += gp * (f * self.Me[i, j]
+                                           + self.b2 * Mv[i] * un[j % 3] * self.sbar[j // 3] / self.area)
+
+    # ------------------------------------------------------------------ bodies and joints
+    cdef void _border(self, const double* q, const double* v, const double* acc, const double* lam,
+                      double load, bint tangent, double bp, double gp) noexcept nogil:
+        """Body rows and constraint terms into r (plate rows: Φ_qᵀλ; body rows: inertia, weight and
+        Φ_qᵀλ) and phi; with `tangent`, the border W, the corner Cc and the joint Hessian's plate
+        block (into S)."""
+        cdef Py_ssize_t k, i, j, a, b, row, rr, jj
+        cdef int s, nbk, o, nx, nr, e
+        cdef long p, ci, cj
+        cdef double F[4]
+        cdef double Fq[16]
+        cdef double Fv[16]
+        cdef double Fa[16]
+        cdef double x[16]
+        cdef double xs[16]
+        cdef double phiall[11]
+        cdef double Jx[11 * 16]
+        cdef double Jp_[11 * 16]
+        cdef double Jm[11 * 16]
+        cdef double Hx[16 * 16]
+        cdef double Hq[55 * 55]
+        cdef double hstep, c, lk
+        cdef int nq
+        if tangent:
+            memset(&self.W[0], 0, self.W.shape[0] * sizeof(double))
+            memset(&self.Cc[0], 0, self.Cc.shape[0] * sizeof(double))
+        # Bodies: m (r̈ − load g) and the rotational inertia force.
+        for k in range(self.nbodies):
+            s = self.bstart[k]
+            nbk = self.bsize[k]
+            o = nbk - 3
+            for i in range(3):
+                self.r[s + i] = self.bmass[k] * (acc[s + i] - load * self.g[i])
+            self.body[self.bkind[k]](q + s + 3, v + s + 3, acc + s + 3, &self.binertia[k, 0], F, Fq, Fv, Fa)
+            for i in range(o):
+                self.r[s + 3 + i] = F[i]
+            if tangent:
+                for i in range(3):
+                    self._corner(s - self.n + i, s - self.n + i, bp * self.bmass[k])
+                for i in range(o):
+                    for j in range(o):
+                        self._corner(s - self.n + 3 + i, s - self.n + 3 + j,
+                                     Fq[i * o + j] + gp * Fv[i * o + j] + bp * Fa[i * o + j])
+        # Joints: rows, Jacobians, and Σ λ ∂²Φ by central differences of the exact Jacobian.
+        for k in range(self.njoints):
+            e = self.jel[k]
+            s = self.bstart[self.jbody[k]]
+            nbk = self.bsize[self.jbody[k]]
+            nx = 9 + nbk
+            nr = self.jnrows[k]
+            for i in range(9):
+                c = 0.0
+                for j in range(48):
+                    c = c + self.jB[k, i, j] * self.E[e, j]
+                x[i] = c
+            for i in range(nbk):
+                x[9 + i] = q[s + i]
+            self.joint[self.bkind[self.jbody[k]]](x, &self.jc[k, 0], phiall, Jx)
+            for rr in range(nr):
+                row = self.jat[k] + rr
+                self.phi[row] = phiall[self.jrows[k, rr]]
+                for j in range(48):
+                    c = 0.0
+                    for i in range(9):
+                        c = c + Jx[self.jrows[k, rr] * nx + i] * self.jB[k, i, j]
+                    self.Jp[row, j] = c
+                for i in range(nbk):
+                    self.Jb[row, i] = Jx[self.jrows[k, rr] * nx + 9 + i]
+            if not tangent:
+                continue
+            hstep = 0.0
+            for i in range(nx):
+                hstep = max(hstep, fabs(x[i]))
+            hstep = 1e-7 * max(1.0, hstep)
+            memset(Hx, 0, sizeof(Hx))
+            for a in range(nx):
+                memcpy(xs, x, nx * sizeof(double))
+                xs[a] = x[a] + hstep
+                self.joint[self.bkind[self.jbody[k]]](xs, &self.jc[k, 0], phiall, Jp_)
+                xs[a] = x[a] - hstep
+                self.joint[self.bkind[self.jbody[k]]](xs, &self.jc[k, 0], phiall, Jm)
+                for rr in range(nr):
+                    lk = lam[self.jat[k] + rr] / (2 * hstep)
+                    for b in range(nx):
+                        Hx[a * nx + b] += lk * (Jp_[self.jrows[k, rr] * nx + b] - Jm[self.jrows[k, rr] * nx + b])
+            # Hq = Tᵀ sym(Hx) T with T = diag(B, I): plate-plate, plate-body and body-body blocks.
+            nq = 48 + nbk
+            for a in range(nx):
+                for b in range(a + 1, nx):
+                    c = 0.5 * (Hx[a * nx + b] + Hx[b * nx + a])
+                    Hx[a * nx + b] = c
+                    Hx[b * nx + a] = c
+            self._joint_hessian(k, Hx, nx, nbk, Hq)
+            for i in range(48):
+                ci = self.red[e, i]
+                if ci < 0:
+                    continue
+                for j in range(48):
+                    p = self.kmap[e, i, j]
+                    if p >= 0:
+                        self.S[p] += Hq[i * nq + j]
+                for j in range(nbk):
+                    self.W[(s - self.n + j) * self.n + ci] += Hq[i * nq + 48 + j]
+            for i in range(nbk):
+                for j in range(nbk):
+                    self._corner(s - self.n + i, s - self.n + j, Hq[(48 + i) * nq + 48 + j])
+        # Euler parameters: pᵀp − 1, ∂/∂p = 2pᵀ, λ ∂² = 2λ I.
+        for i in range(self.nbody_norm.shape[0]):
+            k = self.nbody_norm[i]
+            row = self.norm_row[i]
+            s = self.bstart[k]
+            c = -1.0
+            for j in range(4):
+                c = c + q[s + 3 + j] * q[s + 3 + j]
+                self.Jb[row, 3 + j] = 2 * q[s + 3 + j]
+            self.phi[row] = c
+            if tangent:
+                for j in range(4):
+                    self._corner(s - self.n + 3 + j, s - self.n + 3 + j, 2 * lam[row])
+        # Φ_qᵀ λ into the residual; β′Φ_q into W and the corner.
+        for row in range(self.m):
+            e = self.rel[row]
+            s = self.bstart[self.rbody[row]]
+            nbk = self.bsize[self.rbody[row]]
+            if e >= 0:
+                for j in range(48):
+                    ci = self.red[e, j]
+                    if ci >= 0:
+                        self.r[ci] += self.Jp[row, j] * lam[row]
+                        if tangent:
+                            self.W[(self.nb + row) * self.n + ci] += bp * self.Jp[row, j]
+            for j in range(nbk):
+                self.r[s + j] += self.Jb[row, j] * lam[row]
+                if tangent:
+                    self._corner(s - self.n + j, self.nb + row, bp * self.Jb[row, j])
+                    self._corner(self.nb + row, s - self.n + j, bp * self.Jb[row, j])
+
+    cdef inline void _corner(self, Py_ssize_t i, Py_ssize_t j, double value) noexcept nogil:
+        self.Cc[j * self.nw + i] += value      # column-major, as LAPACK
+
+    cdef void _joint_hessian(self, Py_ssize_t k, const double* Hx, int nx, int nbk, double* Hq) noexcept nogil:
+        """Hq = Tᵀ Hx T for T = diag(B (9 × 48), I): the joint's Hessian in (element, body) coordinates."""
+        cdef double BH[48 * 16]
+        cdef int i, j, a, nq = 48 + nbk
+        cdef double c
+        for i in range(48):                      # BH = Bᵀ Hx[:9, :]
+            for j in range(nx):
+                c = 0.0
+                for a in range(9):
+                    c = c + self.jB[k, a, i] * Hx[a * nx + j]
+                BH[i * nx + j] = c
+        for i in range(48):
+            for j in range(48):
+                c = 0.0
+                for a in range(9):
+                    c = c + BH[i * nx + a] * self.jB[k, a, j]
+                Hq[i * nq + j] = c
+            for j in range(nbk):
+                Hq[i * nq + 48 + j] = BH[i * nx + 9 + j]
+                Hq[(48 + j) * nq + i] = BH[i * nx + 9 + j]
+        for i in range(nbk):
+            for j in range(nbk):
+                Hq[(48 + i) * nq + 48 + j] = Hx[(9 + i) * nx + 9 + j]
+
+    # ------------------------------------------------------------------ residual
+    cdef void _residual(self, const double* q, const double* v, const double* acc, const double* lam,
+                        double load, bint tangent, bint exact, double bp, double gp) noexcept nogil:
+        cdef Py_ssize_t i, k
+        cdef double wmax = 0.0, gnorm
+        self.power = self._plate(q, v, acc, load, tangent, exact, bp, gp)
+        for i in range(self.n):
+            self.r[i] = self.rQ[i] + self.rM[i] + self.rD[i] - load * self.F[i]
+        if self.nw:
+            self._border(q, v, acc, lam, load, tangent, bp, gp)
+        # Force scales: the applied loads (with the bodies' weights), and this iterate's.
+        self.external = 0.0
+        for i in range(self.n):
+            self.external += (load * self.F[i]) ** 2
+        self.external = sqrt(self.external)
+        gnorm = sqrt(self.g[0] ** 2 + self.g[1] ** 2 + self.g[2] ** 2)
+        for k in range(self.nbodies):
+            wmax = max(wmax, load * self.bmass[k] * gnorm)
+        self.scale = max(max(self.external, _norm(&self.rQ[0], self.n)), _norm(&self.rM[0], self.n))
+        self.scale = max(max(self.scale, wmax), 1e-300)
+        self.external = max(self.external, wmax)
+        self.res_norm = _norm(&self.r[0], self.N)
+        self.cons = _norm(&self.phi[0], self.m) if self.m else 0.0
+
+    def residual(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double load=1.0,
+                 bint tangent=False, double bp=0.0, double gp=0.0):
+        """(r, phi) at (q, v, q̈, λ): a check of the compiled residual against the Python one."""
+        self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, load, tangent, True, bp, gp)
+        return np.array(self.r), np.array(self.phi[:self.m])
+
+    def damping_power(self, double[::1] u, double[::1] v):
+        """Q_dᵀ v of the plate at (u, v)."""
+        cdef double[::1] zero = np.zeros(self.N)
+        self._gather(&u[0], &v[0], &zero[0])
+        cdef Py_ssize_t e, i
+        cdef double Qd[48]
+        cdef double p = 0.0
+        for e in range(self.ne):
+            self._damping(e, Qd, NULL)
+            for i in range(48):
+                if self.red[e, i] >= 0:
+                    p += Qd[i] * v[self.red[e, i]]
+        return p
+
+    # ------------------------------------------------------------------ linear algebra
+    cdef int _factorize(self) except -1:
+        """Factorise the plate block, then the Schur complement of the border. 0, or 1 when singular."""
+        cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, nw = self.nw, one = 1
+        cdef char uplo = b'U'
+        cdef Py_ssize_t i, j, k
+        cdef double c
+        if self.kind == 2:
+            try:
+                self.solve_sparse = self.factorize_sparse(np.asarray(self.S))
+            except (RuntimeError, np.linalg.LinAlgError, ValueError):
+                return 1
+        else:
+            memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
+            self.chol = True
+            if self.kind == 0:
+                dpotrf(&uplo, &n, &self.fac[0], &n, &info)
+            else:
+                dpbtrf(&uplo, &n, &kd, &self.fac[kd], &ldab, &info)
+            if info != 0:           # not positive definite: LU of the same matrix
+                self.chol = False
+                memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
+                if self.kind == 0:
+                    dgetrf(&n, &n, &self.fac[0], &n, &self.ipiv[0], &info)
+                else:
+                    dgbtrf(&n, &n, &kd, &kd, &self.fac[0], &ldab, &self.ipiv[0], &info)
+                if info != 0:
+                    return 1
+        if nw:
+            memcpy(&self.Y[0], &self.W[0], n * nw * sizeof(double))
+            self._solve_plate(&self.Y[0], nw)
+            for j in range(nw):              # Σ = C − Wᵀ A⁻¹ W
+                for i in range(nw):
+                    c = 0.0
+                    for k in range(n):
+                        c = c + self.W[i * n + k] * self.Y[j * n + k]
+                    self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
+            dgetrf(&nw, &nw, &self.Sig[0], &nw, &self.sipiv[0], &info)
+            if info != 0:
+                return 1
+        return 0
+
+    cdef void _solve_plate(self, double* b, int nrhs) except *:
+        """A⁻¹ b in place, b being n × nrhs, column-major."""
+        cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, one_ = 1
+        cdef char uplo = b'U'
+        cdef char trans = b'N'
+        cdef Py_ssize_t i, c
+        cdef double[::1] col
+        if self.kind == 2:
+            for c in range(nrhs):
+                col = np.ascontiguousarray(self.solve_sparse(np.asarray(<double[:n]> (b + c * n))))
+                memcpy(b + c * n, &col[0], n * sizeof(double))
+            return
+        if self.kind == 0:
+            if self.chol:
+                dpotrs(&uplo, &n, &nrhs, &self.fac[0], &n, b, &n, &info)
+            else:
+                dgetrs(&trans, &n, &nrhs, &self.fac[0], &n, &self.ipiv[0], b, &n, &info)
+            return
+        if self.tmp.shape[0] < n * nrhs:
+            self.tmp = np.empty(n * nrhs)
+        for c in range(nrhs):               # into the band's order, all columns at once
+            for i in range(n):
+                self.tmp[c * n + i] = b[c * n + self.perm[i]]
+        if self.chol:
+            dpbtrs(&uplo, &n, &kd, &nrhs, &self.fac[kd], &ldab, &self.tmp[0], &n, &info)
+        else:
+            dgbtrs(&trans, &n, &kd, &kd, &nrhs, &self.fac[0], &ldab, &self.ipiv[0], &self.tmp[0], &n, &info)
+        for c in range(nrhs):
+            for i in range(n):
+                b[c * n + self.perm[i]] = self.tmp[c * n + i]
+
+    cdef void _solve(self, double* x) except *:
+        """The bordered system in place: x = (plate part n, border part nw)."""
+        cdef int n = self.n, nw = self.nw, one = 1, info = 0
+        cdef char trans = b'N'
+        cdef Py_ssize_t i, k
+        cdef double c
+        self._solve_plate(x, 1)
+        if not nw:
+            return
+        for i in range(nw):                 # z = Σ⁻¹ (g − Wᵀ A⁻¹ f)
+            c = 0.0
+            for k in range(n):
+                c = c + self.W[i * n + k] * x[k]
+            x[n + i] -= c
+        dgetrs(&trans, &nw, &one, &self.Sig[0], &nw, &self.sipiv[0], x + n, &nw, &info)
+        for i in range(nw):                 # x = A⁻¹ f − A⁻¹ W z
+            c = x[n + i]
+            for k in range(n):
+                x[k] -= self.Y[i * n + k] * c
+
+    # ------------------------------------------------------------------ one step
+    cdef bint _refresh(self, bint carried):
+        """Drop the matrix. One carried over from earlier steps that needs refreshing makes the
+        next steps refresh at once, for longer after each such failure; returns False."""
+        self.have_factor = False
+        if carried:
+            self.fails += 1
+            self.skip = min(self.fails, MAX_SKIP)
+        return False
+
+    cdef tuple _converged(self, int iterations, bint carried):
+        self.iterations += iterations
+        if carried:
+            self.fails = 0          # the matrix carried over: keep carrying
+        return CONVERGED, iterations
+
+    cdef void _save(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a, double[::1] lam):
+        cdef Py_ssize_t N = self.N
+        memcpy(&self.saved[0], &u[0], N * sizeof(double))
+        memcpy(&self.saved[N], &v[0], N * sizeof(double))
+        memcpy(&self.saved[2 * N], &acc[0], N * sizeof(double))
+        memcpy(&self.saved[3 * N], &a[0], N * sizeof(double))
+        if self.m:
+            memcpy(&self.saved[4 * N], &lam[0], self.m * sizeof(double))
+
+    cdef void _restore(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a, double[::1] lam):
+        cdef Py_ssize_t N = self.N
+        memcpy(&u[0], &self.saved[0], N * sizeof(double))
+        memcpy(&v[0], &self.saved[N], N * sizeof(double))
+        memcpy(&acc[0], &self.saved[2 * N], N * sizeof(double))
+        memcpy(&a[0], &self.saved[3 * N], N * sizeof(double))
+        if self.m:
+            memcpy(&lam[0], &self.saved[4 * N], self.m * sizeof(double))
+
+    def step(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0, const double[::1] a0,
+             const double[::1] lam0, double[::1] u, double[::1] v, double[::1] acc, double[::1] a,
+             double[::1] lam, double h, double am, double af, double gamma, double beta, bint full,
+             double tol, int max_iter, double length, double scale_prev, double max_rate):
+        """One generalized-α step from (u0, v0, acc0, a0, lam0) into (u, v, acc, a, lam).
+
+        Returns (outcome, iterations); the last iterate's residual norm, constraint norm, force
+        scale and damping power are attributes. Without `full` the factorised Newton matrix is
+        kept across iterations and steps while Newton contracts by `max_rate` or better, and
+        refreshed on slower contraction, a growing residual or a new step size.
+        """
+        cdef Py_ssize_t i
+        cdef int N = self.N, n = self.n, nb = self.nb, m = self.m, it = 0, status = NOT_CONVERGED
+        cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
+        cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0
+        cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
+        cdef bint need, reused = False, carried
+        cdef double* x = &self.rhs[0]
+        cdef double* lp = &lam[0] if m else NULL
+        # Predictor: q̈ and λ held; a, q and v from the generalized-α recurrences.
+        for i in range(N):
+            acc[i] = acc0[i]
+            a[i] = (af * acc0[i] - am * a0[i] + (1 - af) * acc0[i]) / (1 - am)
+            u[i] = u0[i] + h * v0[i] + h * h * ((0.5 - beta) * a0[i] + beta * a[i])
+            v[i] = v0[i] + h * ((1 - gamma) * a0[i] + gamma * a[i])
+        for i in range(m):
+            lam[i] = lam0[i]
+        if self.have_factor and self.fac_bp != bp:
+            self.have_factor = False        # factorised for another step size
+            self.refreshes_dt += 1
+        if self.have_factor and self.skip > 0:
+            # The last steps' matrices did not carry over: refresh at the predictor right away,
+            # and try carrying one over again after a few steps.
+            self.skip -= 1
+            self.have_factor = False
+        carried = self.have_factor
+        for it in range(1, max_iter + 1):
+            need = full or not self.have_factor
+            t0 = _now()
+            with nogil:
+                self._residual(&u[0], &v[0], &acc[0], lp, 1.0, need, full, bp, gp)
+            t1 = _now()
+            self.t_assembly += t1 - t0
+            # Measured against the last converged state and the applied loads, not this
+            # iterate's own forces, which could be anything.
+            scale = max(scale_prev, self.external)
+            if self.trace is not None:
+                self.trace.append(("R", it, need, self.res_norm, scale))
+            if reused and not self.res_norm < previous:
+                # An increment from a reused matrix made things worse (a rotation turns the old
+                # membrane stiffness against the motion): take it back, and refresh the matrix
+                # where the iterate was still good.
+                self._restore(u, v, acc, a, lam)
+                previous, last_dn = self.saved_norms[0], self.saved_norms[1]
+                reused = False
+                self.rollbacks += 1
+                carried = self._refresh(carried)
+                continue
+            if not (isfinite(self.res_norm) and isfinite(self.cons)):
+                status = NOT_FINITE
+                break
+            if self.res_norm <= tol * scale and self.cons <= lim:
+                return self._converged(it - 1, carried)
+            if need:
+                if self._factorize():
+                    self.have_factor = False
+                    return SINGULAR, it
+                self.have_factor = True
+                self.fac_bp = bp
+                self.factorizations += 1
+                t0 = _now()
+                self.t_factor += t0 - t1
+                t1 = t0
+            for i in range(N):
+                x[i] = -self.r[i]
+            for i in range(m):
+                x[N + i] = -bp * self.phi[i]
+            self._solve(x)
+            self.t_solve += _now() - t1
+            dn = _norm(x, N)
+            if self.trace is not None:
+                self.trace.append(("du", it, need, dn, last_dn))
+            if not full and not need and (isfinite(last_dn) and dn > max_rate * last_dn or it % 8 == 0):
+                # Contracting too slowly on a reused matrix: refresh it here, without this increment.
+                carried = self._refresh(carried)
+                last_dn, reused = INFINITY, False
+                continue
+            reused = not need
+            if reused:
+                self._save(u, v, acc, a, lam)
+                self.saved_norms[0], self.saved_norms[1] = self.res_norm, last_dn
+            for i in range(N):
+                u[i] += x[i]
+                v[i] += gp * x[i]
+                acc[i] += bp * x[i]
+                a[i] += ca * x[i]
+            for i in range(m):
+                lam[i] += bp * x[N + i]
+            # A stiff plate's residual has a round-off floor far above tol·|F|: an increment
+            # below tol times the plate's size is converged all the same. On a reused matrix
+            # Newton converges linearly, with error |du|·θ/(1 − θ), θ measured from the last
+            # two increments (no estimate before there are two).
+            if need:
+                error = dn
+            elif isfinite(last_dn) and dn < last_dn:
+                error = dn * dn / (last_dn - dn)
+            else:
+                error = INFINITY
+            if error <= lim and self.cons <= lim:
+                self.power = self.damping_power(u, v)
+                return self._converged(it, carried)
+            last_dn = dn
+            previous = self.res_norm
+        self.have_factor = False
+        self.iterations += it
+        return status, it
