@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 8d055f3272acfa096aed3826429b5b8e94d3d54d4db89c1aa43eecf08e25860d
+# inputs: sha256 0ac7480f8c341d69dbe6c31cb8492a561b4197ba55b321168a4e48d620af511f
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -1199,6 +1199,15 @@ def strain_curvature(const double[::1] q, double[::1] out):
     _expect("q", (q.shape[0],), (15,))
     _expect("out", (out.shape[0],), (6,))
     _strain_curvature(&q[0], &out[0])
+
+
+def strain_curvature_many(const double[:, ::1] q, double[:, ::1] out):
+    """strain_curvature() at each row of q (n, 15), into out (n, 6), in one call."""
+    _expect("q", (q.shape[1],), (15,))
+    _expect("out", (out.shape[0], out.shape[1]), (q.shape[0], 6))
+    cdef Py_ssize_t i
+    for i in range(q.shape[0]):
+        _strain_curvature(&q[i, 0], &out[i, 0])
 
 
 def hermite(double p, double l, double[:, ::1] out):
