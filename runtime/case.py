@@ -127,6 +127,7 @@ class Body:
     joint: str = "fixed"  # one of JOINTS
     axis: Optional[Vec3] = None  # unit vector, revolute joints only (default (0, 1, 0))
     orientation: str = "euler-parameters"  # or "cardan" (the paper's angles; singular at α2 = ±90°)
+    size: Optional[Vec3] = None  # (lx, ly, lz) of a box about the centre of mass, body axes: output only
 
 
 @dataclass(frozen=True)
@@ -164,6 +165,7 @@ class Output:
     vtk_every: int = 10    # 0 = no VTK
     plot: bool = True
     every: int = 1         # record points.csv every `every` steps
+    fields: tuple[str, ...] = ()   # ancf.fields names recorded at the points in fields.csv
 
 
 @dataclass(frozen=True)
@@ -468,7 +470,7 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
     out = []
     for i, entry in enumerate(entries, 1):
         t = _Table(f"[[body]] #{i}", entry,
-                   ("mass", "com_offset", "inertia", "attach", "joint", "axis", "orientation"))
+                   ("mass", "com_offset", "inertia", "attach", "joint", "axis", "orientation", "size"))
         mass = t.positive("mass")
         com = t.vector("com_offset", default=(0.0, 0.0, 0.0), names="[x, y, z] (m)")
         inertia = t.vector("inertia", names="[I1, I2, I3] of positive numbers (kg·m²)")
@@ -489,7 +491,10 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
         elif t.has("axis"):
             t.fail("axis", f"axis is only used with joint = 'revolute' (joint is {joint!r})")
         orientation = t.choice("orientation", ORIENTATIONS, default="euler-parameters")
-        out.append(Body(mass, com, inertia, attach, joint, axis, orientation))
+        size = t.vector("size", names="[lx, ly, lz] of positive numbers (m)") if t.has("size") else None
+        if size is not None and min(size) <= 0.0:
+            t.fail("size", "expected 3 positive box edges [lx, ly, lz] (m)")
+        out.append(Body(mass, com, inertia, attach, joint, axis, orientation, size))
     return tuple(out)
 
 
@@ -551,7 +556,7 @@ def _output(data, plate: Plate) -> Output:
     default_points = ((plate.length, plate.width / 2.0),)
     if data is None:
         return Output(default_points)
-    t = _Table("[output]", data, ("points", "vtk_every", "plot", "every"))
+    t = _Table("[output]", data, ("points", "vtk_every", "plot", "every", "fields"))
     points = default_points
     if t.has("points"):
         raw = t.data["points"]
@@ -562,7 +567,24 @@ def _output(data, plate: Plate) -> Output:
     return Output(points,
                   t.integer("vtk_every", default=10, lo=0),
                   t.boolean("plot", default=True),
-                  t.integer("every", default=1))
+                  t.integer("every", default=1),
+                  _field_names(t))
+
+
+def _field_names(t: _Table) -> tuple[str, ...]:
+    from ancf.fields import FIELDS
+    if not t.has("fields"):
+        return ()
+    raw = t.data["fields"]
+    allowed = ", ".join(FIELDS)
+    if not _is_list(raw) or not all(isinstance(f, str) for f in raw):
+        t.fail("fields", f"expected a list of field names from {allowed}")
+    for f in raw:
+        if f not in FIELDS:
+            t.fail("fields", f"unknown field {f!r}{_suggest(f, FIELDS)}; fields are {allowed}")
+    if len(set(raw)) != len(raw):
+        t.fail("fields", "a field is listed twice")
+    return tuple(raw)
 
 
 # ----------------------------------------------------------------------------- API

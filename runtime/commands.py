@@ -54,7 +54,7 @@ def _static(case, out, progress):
                    load_steps=result.load_steps, iterations=result.iterations,
                    wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
     if case.output.vtk_every:
-        VTKSeries(out, model).write(1.0, x)
+        VTKSeries(out, model).write(1.0, x, q=result.u)
     write_summary(out, summary)
     return summary
 
@@ -96,18 +96,18 @@ def _modes(case, out, progress):
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
-             progress=True, title="", summary=None):
+             progress=True, title="", summary=None, fields=()):
     """Integrate from rest at the reference state to solver.t_end; returns the summary.
 
     On failure the summary says so (status, error) and the files written so far stay.
     """
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
                        solver.tol, solver.max_iter)
-    rec = Recorder(out, model, output_points, vtk_every)
+    rec = Recorder(out, model, output_points, vtk_every, fields)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     t0 = time.perf_counter()
     state = integ.initial_state()
-    rec.record(state.t, state.u, integ.energies(state))
+    rec.record(state.t, state.u, integ.energies(state), v=state.v)
     summary = dict(summary or {})
     bar = None
     if progress:
@@ -120,7 +120,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                 h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
                 state = integ.advance(state, h)
                 if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0):
-                    rec.record(state.t, state.u, integ.energies(state), n)
+                    rec.record(state.t, state.u, integ.energies(state), n, state.v)
                 if bar:
                     bar.update()
     except SimulationError as err:
@@ -156,7 +156,7 @@ def run(case, out="out", progress=True):
     model = system_of(case)
     o = case.output
     return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
-                    case.title or "", _base_summary(case, "run"))
+                    case.title or "", _base_summary(case, "run"), o.fields)
 
 
 def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2))):

@@ -245,12 +245,13 @@ class PlateModel:
                 "external": -float(self.F @ (u - self.u0()))}
 
     # ------------------------------------------------------------------ output helpers
-    def point_matrix(self, points):
-        """Sparse (3·npts, n_dof) map of global coordinates to positions at material points."""
+    def point_matrix(self, points, order=(0, 0)):
+        """Sparse (3·npts, n_dof) map of global coordinates to positions at material points
+        (or, with order = (o1, o2), to the derivatives ∂^(o1+o2) r / ∂p1^o1 ∂p2^o2 there)."""
         rows, cols, vals = [], [], []
         for i, (p1, p2) in enumerate(points):
             e, l1, l2 = self.mesh.locate(p1, p2)
-            S = shape_functions(l1, l2, self.mesh.da, self.mesh.db)
+            S = shape_functions(l1, l2, self.mesh.da, self.mesh.db, order)
             for c in range(3):
                 rows += [3 * i + c] * 16
                 cols += list(self.mesh.dofs[e, c::3])

@@ -51,6 +51,7 @@ class RigidBody:
                                       # frame = body frame at the start)
     axis: tuple = (0.0, 1.0, 0.0)     # revolute axis, plate frame
     orientation: str = "euler-parameters"   # or "cardan" (singular at α2 = ±90°)
+    size: tuple = None                # (lx, ly, lz) of a box about the centre of mass, for output only
 
 
 def _perpendicular_pair(axis):
@@ -134,7 +135,7 @@ class Mechanism:
             base = plate.point_matrix([b.attach]) @ plate.x0
             bodies.append(RigidBody(b.mass, tuple(b.inertia), tuple(base + np.asarray(b.com_offset)),
                                     tuple(b.attach), b.joint, tuple(b.com_offset), tuple(b.axis or (0, 1, 0)),
-                                    b.orientation))
+                                    b.orientation, b.size))
         return cls(plate, bodies)
 
     # ------------------------------------------------------------------ coordinates
@@ -154,6 +155,14 @@ class Mechanism:
 
     def body_positions(self, q):
         return np.array([q[self.body_slice(k)[0]] for k in range(len(self.bodies))])
+
+    def body_rotations(self, q):
+        """A_j (nb, 3, 3) of each body: its columns are the body axes in the global frame."""
+        A = np.empty((len(self.bodies), 3, 3))
+        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
+            ps = self.body_slice(k)[1]
+            o.frame(q[ps].copy(), np.zeros(o.n), np.asarray(b.inertia, float), A[k])
+        return A
 
     # ------------------------------------------------------------------ the equations
     def _joint_x(self, j, q):
@@ -283,8 +292,8 @@ class Mechanism:
     def x0(self):
         return self.plate.x0
 
-    def point_matrix(self, points):
-        return self.plate.point_matrix(points)
+    def point_matrix(self, points, order=(0, 0)):
+        return self.plate.point_matrix(points, order)
 
     def surface_grid(self, per_element=4):
         return self.plate.surface_grid(per_element)

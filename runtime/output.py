@@ -1,5 +1,5 @@
 """What a run leaves in its folder: summary.json, points.csv, energies.csv, bodies.csv (with
-rigid bodies), VTK, a PNG plot.
+rigid bodies), fields.csv (with [output] fields), VTK, a PNG plot.
 
 Rows are flushed as they are recorded, so a run that stops early leaves readable files.
 """
@@ -9,6 +9,8 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+
+from ancf.fields import FieldSampler, body_frames, body_mesh, columns, velocity_of
 
 
 def point_records(model, points, x):
@@ -58,35 +60,47 @@ def component_plot(path, series, ylabel, title):
 
 
 class VTKSeries:
-    """Deformed mid-surface frames (.vtu, via meshio) and a ParaView collection (.pvd)."""
+    """Deformed mid-surface frames with their fields (.vtu, via meshio; ancf.fields), the
+    rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd)."""
 
     def __init__(self, out, model, per_element=4):
         self.dir = Path(out) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
+        self.model = model
         points, self.quads = model.surface_grid(per_element)
-        self.P = model.point_matrix(points)
-        self.ref = (self.P @ model.x0).reshape(-1, 3)
+        self.fields = FieldSampler(model, points)
+        self.P = self.fields.P
         self.frames = []
 
-    def write(self, t, x):
+    def write(self, t, x, v=None, q=None):
+        """A frame at time t of global coordinates x; v: the system velocities (for the
+        "velocity" field); q: the system coordinates (for the bodies' block)."""
         import meshio
-        pos = (self.P @ x).reshape(-1, 3)
+        data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
         name = f"plate_{len(self.frames):05d}.vtu"
-        meshio.Mesh(pos, [("quad", self.quads)], point_data={"displacement": pos - self.ref}).write(self.dir / name)
-        self.frames.append((t, name))
+        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / name)
+        names = [name]
+        frames = body_frames(self.model, q) if q is not None else []
+        if frames:
+            names.append(f"bodies_{len(self.frames):05d}.vtu")
+            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1])
+        self.frames.append((t, names))
         self._collection()
 
     def _collection(self):
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" file={quoteattr("vtk/" + n)}/>' for t, n in self.frames)
-        (self.dir.parent / "plate.pvd").write_text(
-            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
-            f"{rows}\n  </Collection>\n</VTKFile>\n")
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>'
+                         for t, names in self.frames for part, n in enumerate(names))
+        path = self.dir.parent / "plate.pvd"
+        tmp = path.with_suffix(".pvd.tmp")   # replaced whole, so an interrupted run's is readable
+        tmp.write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+                       f"{rows}\n  </Collection>\n</VTKFile>\n")
+        tmp.replace(path)
 
 
 class Recorder:
     """Time series of the output points and the energies, written row by row."""
 
-    def __init__(self, out, model, points, vtk_every=0):
+    def __init__(self, out, model, points, vtk_every=0, fields=()):
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.model, self.points = model, [tuple(p) for p in points]
@@ -99,6 +113,13 @@ class Recorder:
         self._energies = csv.writer(self._ef)
         self._energies.writerow(["t", "kinetic", "strain", "external", "dissipated", "total"])
         self.vtk = VTKSeries(self.out, model) if vtk_every else None
+        self.fields = tuple(fields)
+        if self.fields:
+            self._sampler = FieldSampler(model, self.points)
+            self._ff = open(self.out / "fields.csv", "w", newline="")
+            self._field_rows = csv.writer(self._ff)
+            self._field_rows.writerow(["t"] + [f"{c}_{i + 1}" for i in range(len(self.points))
+                                               for f in self.fields for c in columns(f)])
         self._bodies = bool(getattr(model, "bodies", None))
         if self._bodies:
             self._bf = open(self.out / "bodies.csv", "w", newline="")
@@ -107,8 +128,9 @@ class Recorder:
         self.vtk_every = vtk_every
         self.times, self.positions = [], []
 
-    def record(self, t, u, energies, step=0):
-        """One row at time t; a VTK frame too when `step` is a multiple of vtk_every."""
+    def record(self, t, u, energies, step=0, v=None):
+        """One row at time t; a VTK frame too when `step` is a multiple of vtk_every.
+        v (the velocities of u) is needed for a "velocity" field."""
         x = self.model.full(u)
         pos = (self.P @ x).reshape(-1, 3)
         self.times.append(t)
@@ -121,12 +143,21 @@ class Recorder:
         if self._bodies:
             self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in self.model.body_positions(u).ravel()])
             self._bf.flush()
+        if self.fields:
+            if v is None and "velocity" in self.fields:
+                raise ValueError("the velocity field needs the velocities: record(..., v=...)")
+            values = self._sampler.evaluate(x, None if v is None else velocity_of(self.model, v))
+            row = np.column_stack([values[f].reshape(len(self.points), -1) for f in self.fields])
+            self._field_rows.writerow([f"{t:.9g}"] + [f"{val:.12g}" for val in row.ravel()])
+            self._ff.flush()
         if self.vtk and step % self.vtk_every == 0:
-            self.vtk.write(t, x)
+            self.vtk.write(t, x, v, u)
 
     def close(self):
         self._pf.close()
         self._ef.close()
+        if self.fields:
+            self._ff.close()
         if self._bodies:
             self._bf.close()
 
