@@ -96,6 +96,17 @@ def _fit_modulus(args):
     return 0
 
 
+def _animate(args):
+    from ancf.animate import AnimateError, animate
+    try:
+        path = animate(args.dir, args.field, args.view, args.out, progress=not args.quiet)
+    except AnimateError as err:
+        print(f"ancf animate: {err}", file=sys.stderr)
+        return 2
+    print(path)
+    return 0
+
+
 def parser():
     p = argparse.ArgumentParser(prog="ancf", description="ANCF thin-plate simulation")
     sub = p.add_subparsers(dest="command", required=True)
@@ -135,6 +146,14 @@ def parser():
     g.add_argument("--root", help="the ancf checkout (default: found from the current folder)")
     g.add_argument("--no-build", action="store_true", help="write generated/ but do not compile")
     g.set_defaults(func=_generate)
+    a = sub.add_parser("animate", help="a GIF (or MP4, with ffmpeg) of a run's frames, coloured by a field")
+    a.add_argument("dir", help="a run's output folder (with plate.pvd and vtk/)")
+    a.add_argument("--field", default="displacement",
+                   help="a frame field (README: Fields), a vector's magnitude or name_x|y|z (default: displacement)")
+    a.add_argument("--view", default="iso", choices=("front", "side", "iso"), help="camera (default: iso)")
+    a.add_argument("--out", help="the file, .gif or .mp4 (default: DIR/animation.gif)")
+    a.add_argument("--quiet", action="store_true", help="no progress bar")
+    a.set_defaults(func=_animate)
     c = sub.add_parser("cases", help="list the bundled cases")
     c.set_defaults(func=_cases)
     return p
