@@ -295,6 +295,12 @@ def test_animate_names_the_fields_it_has_and_needs_ffmpeg_for_mp4(loaded_run, tm
             animate(loaded_run, out=tmp_path / "a.mp4", progress=False)
     else:
         assert animate(loaded_run, out=tmp_path / "a.mp4", progress=False).stat().st_size > 1000
+        if shutil.which("ffprobe"):
+            import subprocess
+            probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                                    "-show_entries", "stream=nb_read_frames,r_frame_rate", "-of", "csv=p=0",
+                                    str(tmp_path / "a.mp4")], capture_output=True, text=True, check=True)
+            assert probe.stdout.split() == ["50/1,6"]       # 0.02 s a frame, all 6 frames
 
 
 # ------------------------------------------------------------------ case keys
