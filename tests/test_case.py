@@ -47,7 +47,7 @@ def test_bundled_cases_load():
     loaded = case.load_case("loaded_plate")
     (body,) = loaded.bodies
     assert body == case.Body(0.26, (0.0015, 0.0015, 0.0187), (82.1e-6, 72.9e-6, 149e-6),
-                             (0.4, 0.1), "fixed", None)
+                             (0.4, 0.1), "fixed", None, size=(0.057, 0.060, 0.012))
     assert (loaded.damping.model, loaded.damping.alpha1, loaded.damping.alpha2) == ("quadratic", 0.53, 3.61)
     assert (loaded.solver.dt, loaded.solver.t_end) == (2e-3, 2.0)
     assert loaded.output.points == ((0.4, 0.1), (0.4, 0.0), (0.4, 0.2))
