@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 c8ea3b314de620651441cc439939f6bf5979393f18adce926070cbb686a9cb97
+# inputs: sha256 0ac7480f8c341d69dbe6c31cb8492a561b4197ba55b321168a4e48d620af511f
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -11,7 +11,6 @@ local vectors q = B e at the Gauss points by sum factorisation over the Kronecke
 structure S_ij = s_i(p1) s_j(p2), evaluates the energy density there, and scatters
 Bᵀ ∂W (and Bᵀ ∂²W B) back. Calling convention: inputs, then caller-allocated outputs.
 """
-from cpython.pycapsule cimport PyCapsule_New
 from cython.parallel cimport prange
 
 from libc.math cimport sqrt
@@ -1111,10 +1110,6 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
 
 
-# The element loop as a C function for the compiled step path (ancf.stepper).
-ELEMENT_KERNEL = PyCapsule_New(<void*>_element, b"void (const double* e, const double* A, const double* wA, int n1, const double* B, const double* wB, int n2, const double* P, int mode, double* U, double* Q, double* K)", NULL)
-
-
 def _expect(name, shape, expected):
     if tuple(shape) != tuple(expected):
         raise ValueError(f"{name}: expected shape {tuple(expected)}, got {tuple(shape)}")
@@ -1204,6 +1199,15 @@ def strain_curvature(const double[::1] q, double[::1] out):
     _expect("q", (q.shape[0],), (15,))
     _expect("out", (out.shape[0],), (6,))
     _strain_curvature(&q[0], &out[0])
+
+
+def strain_curvature_many(const double[:, ::1] q, double[:, ::1] out):
+    """strain_curvature() at each row of q (n, 15), into out (n, 6), in one call."""
+    _expect("q", (q.shape[1],), (15,))
+    _expect("out", (out.shape[0], out.shape[1]), (q.shape[0], 6))
+    cdef Py_ssize_t i
+    for i in range(q.shape[0]):
+        _strain_curvature(&q[i, 0], &out[i, 0])
 
 
 def hermite(double p, double l, double[:, ::1] out):
