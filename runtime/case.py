@@ -197,7 +197,14 @@ def _label(name: str) -> str:
 def _show(value: Any) -> str:
     if isinstance(value, Mapping):
         return "a table"
-    text = repr(value) if not isinstance(value, tuple) else repr(list(value))
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**60:
+        return f"an integer of {len(str(abs(value))) if value.bit_length() < 14000 else 'over 4000'} digits"
+    try:
+        text = repr(value) if not isinstance(value, tuple) else repr(list(value))
+    except ValueError:   # e.g. a list holding an integer too long to print
+        text = f"a {type(value).__name__}"
+    except RecursionError:
+        text = f"a {type(value).__name__} nested thousands of levels deep"
     return text if len(text) <= 60 else text[:57] + "..."
 
 
@@ -211,10 +218,43 @@ def _fail(where: str, key: str, value: Any, message: str):
     raise CaseError(f"{prefix} = {_show(value)}: {message}")
 
 
+# Inputs are in SI units: a magnitude beyond 1e100 is a typo, and bounding every input keeps
+# the products the model forms (E·h³, ρ·h·a·b, 1/dt²) inside double precision.
+MAX_MAGNITUDE = 1e100
+MIN_POSITIVE = 1e-100
+MAX_INTEGER = 2**31 - 1   # counts are C ints in the kernels and NumPy
+MAX_MESH = 100_000          # elements along one side (ancf.budget checks the total)
+TOL_RANGE = (1e-15, 1e-2)  # [solver] tol: relative residual
+MAX_FILE_BYTES = 16 * 2**20   # a case file is a page of text
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+
+
+def _as_float(v: Any) -> Optional[float]:
+    """float(v) for a finite number of magnitude ≤ MAX_MAGNITUDE, else None (ints of
+    any size included: float(10**400) overflows)."""
+    if not _is_number(v):
+        return None
+    try:
+        x = float(v)
+    except (OverflowError, ValueError, TypeError):
+        return None
+    return x if math.isfinite(x) and abs(x) <= MAX_MAGNITUDE else None
+
+
 def _is_real(v: Any) -> bool:
-    """A finite int or float (numpy scalars too); bools are not numbers here."""
-    return (isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-            and math.isfinite(float(v)))
+    """A finite int or float (numpy scalars too) of a representable magnitude; bools are not."""
+    return _as_float(v) is not None
+
+
+def _not_real(v: Any, what: str) -> str:
+    """The message for a value that is not a usable number."""
+    if _is_number(v):
+        return (f"expected {what}; numbers must be finite with magnitude at most "
+                f"{MAX_MAGNITUDE:g} (SI units)")
+    return f"expected {what}"
 
 
 def _is_int(v: Any) -> bool:
@@ -256,22 +296,26 @@ class _Table:
         if key not in self.data:
             return float(default) if default is not None else self.require(key, what)
         v = self.data[key]
-        if not _is_real(v):
-            self.fail(key, f"expected {what}")
-        x = float(v)
+        x = _as_float(v)
+        if x is None:
+            self.fail(key, _not_real(v, what))
         if lo is not None and (x < lo or (lo_open and x == lo)) or \
            hi is not None and (x > hi or (hi_open and x == hi)):
             self.fail(key, f"expected {what}")
         return x
 
     def positive(self, key: str, *, default=None) -> float:
-        return self.number(key, default=default, lo=0.0, lo_open=True)
+        x = self.number(key, default=default, lo=0.0, lo_open=True)
+        if x < MIN_POSITIVE:
+            self.fail(key, f"expected a positive number of at least {MIN_POSITIVE:g} (SI units)")
+        return x
 
     def nonneg(self, key: str, *, default=None) -> float:
         return self.number(key, default=default, lo=0.0)
 
-    def integer(self, key: str, *, default=None, lo=1, hi=None) -> int:
-        what = (f"an integer from {lo} to {hi}" if hi is not None else f"an integer ≥ {lo}")
+    def integer(self, key: str, *, default=None, lo=1, hi=MAX_INTEGER) -> int:
+        what = (f"an integer ≥ {lo} (at most {hi})" if hi - lo > 1000   # a bound, not a range
+                else f"an integer from {lo} to {hi}")
         if key not in self.data:
             return int(default) if default is not None else self.require(key, what)
         v = self.data[key]
@@ -319,9 +363,11 @@ def _range_text(lo, lo_open, hi, hi_open) -> str:
 
 
 def _vector(where, key, value, n, what) -> tuple:
-    if not _is_list(value) or len(value) != n \
-            or not all(_is_real(x) for x in value):
+    if not _is_list(value) or len(value) != n:
         _fail(where, key, value, f"expected {what}")
+    for x in value:
+        if not _is_real(x):
+            _fail(where, key, value, _not_real(x, what))
     return tuple(float(x) for x in value)
 
 
@@ -385,10 +431,9 @@ def _material(data) -> Material:
             t.require(k, "an isotropic material needs E and nu; an orthotropic one "
                          "E11, E22, G12, nu12")
         E = t.positive("E")
-        nu = t.data["nu"]
-        if not _is_real(nu):
-            t.fail("nu", "expected a number with -1 < nu < 0.5")
-        nu = float(nu)
+        nu = _as_float(t.data["nu"])
+        if nu is None:
+            t.fail("nu", _not_real(t.data["nu"], "a number with -1 < nu < 0.5"))
         if not -1.0 < nu < 0.5:
             t.fail("nu", "must satisfy -1 < nu < 0.5")
         return Material(density, E, E, E / (2.0 * (1.0 + nu)), nu, True)
@@ -407,7 +452,7 @@ def _mesh(data) -> Mesh:
     if data is None:
         return Mesh()
     t = _Table("[mesh]", data, ("n1", "n2"))
-    return Mesh(t.integer("n1"), t.integer("n2"))
+    return Mesh(t.integer("n1", hi=MAX_MESH), t.integer("n2", hi=MAX_MESH))
 
 
 def _boundaries(entries) -> tuple[Boundary, ...]:
@@ -474,7 +519,8 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
         inertia = t.vector("inertia", names="[I1, I2, I3] of positive numbers (kg·m²)")
         if min(inertia) <= 0.0:
             t.fail("inertia", "expected 3 positive principal moments [I1, I2, I3] (kg·m²)")
-        if any(2.0 * I > sum(inertia) * (1.0 + 1e-12) for I in inertia):
+        scaled = [I / max(inertia) for I in inertia]   # scale-free: no overflow in the sum
+        if any(2.0 * I > sum(scaled) * (1.0 + 1e-12) for I in scaled):
             t.fail("inertia", "principal moments must satisfy the triangle inequality "
                               "(each at most the sum of the other two)")
         attach = t.point("attach", plate)
@@ -482,10 +528,13 @@ def _bodies(entries, plate: Plate) -> tuple[Body, ...]:
         axis = None
         if joint == "revolute":
             axis = t.vector("axis", default=(0.0, 1.0, 0.0), names="[x, y, z], non-zero")
-            norm = math.sqrt(sum(x * x for x in axis))
-            if norm == 0.0:
+            norm = math.hypot(*axis)   # no overflow or underflow on the way
+            if not norm > 0.0:
                 t.fail("axis", "expected a non-zero vector [x, y, z]")
             axis = tuple(x / norm for x in axis)
+            if not math.isclose(math.hypot(*axis), 1.0, rel_tol=1e-9):
+                t.fail("axis", "cannot be normalised in double precision; give a vector of "
+                               "moderate size, e.g. [0, 1, 0]")
         elif t.has("axis"):
             t.fail("axis", f"axis is only used with joint = 'revolute' (joint is {joint!r})")
         orientation = t.choice("orientation", ORIENTATIONS, default="euler-parameters")
@@ -533,7 +582,10 @@ def _solver(data) -> Solver:
     return Solver(method, dt, t_end, rho_inf,
                   t.integer("load_steps", default=d.load_steps),
                   t.choice("newton", NEWTON, default=d.newton),
-                  t.positive("tol", default=d.tol),
+                  t.number("tol", default=d.tol, lo=TOL_RANGE[0], hi=TOL_RANGE[1],
+                           what=f"a relative tolerance in [{TOL_RANGE[0]:g}, {TOL_RANGE[1]:g}] "
+                                "(below that round-off cannot meet it; a tol near 1 accepts "
+                                "a step that has not moved)"),
                   t.integer("max_iter", default=d.max_iter),
                   t.integer("gauss", default=d.gauss, lo=2, hi=10))
 
@@ -575,11 +627,38 @@ def parse_case(data: Mapping, source: str = "<dict>", *, title: Optional[str] = 
     when ``source`` is a file its name prefixes the message.
     """
     try:
-        return _parse(data, str(source), title)
+        case = _parse(data, str(source), title)
+        _check_scales(case)
+        from ancf import budget   # imports CaseError from here
+        budget.check(case)
+        return case
+    except RecursionError:
+        err = CaseError(_TOO_DEEP)
+        if str(source) != "<dict>":
+            raise CaseError(f"{source}: {err}") from None
+        raise err from None
     except CaseError as err:
         if str(source) != "<dict>":
             raise CaseError(f"{source}: {err}") from None
         raise
+
+
+_TOO_DEEP = "lists or tables are nested too deeply (thousands of levels); a case needs at most three"
+
+
+def _check_scales(case: Case) -> None:
+    """Each input is bounded, but their products must be representable too."""
+    p, m = case.plate, case.material
+    terms = (("the bending stiffness E·h³/12", "[material] E and [plate] thickness",
+              max(m.E11, m.E22), 3), ("the plate's mass ρ·h·a·b", "[material] density and [plate] thickness",
+                                      m.density, 1))
+    for name, keys, factor, power in terms:
+        exponent = math.log10(factor) + power * math.log10(p.thickness)
+        if name.startswith("the plate's"):
+            exponent += math.log10(p.length) + math.log10(p.width)
+        if not -250.0 < exponent < 250.0:
+            raise CaseError(f"{keys}: {name} ≈ 1e{exponent:+.0f} cannot be represented in double "
+                            f"precision (SI units: is a value off by many orders of magnitude?)")
 
 
 def _parse(data, source: str, fallback_title) -> Case:
@@ -587,6 +666,8 @@ def _parse(data, source: str, fallback_title) -> Case:
         raise CaseError(f"a case must be a table of tables, got {_show(data)}")
     allowed = ("title",) + _TABLES
     for key, value in data.items():
+        if not isinstance(key, str):
+            raise CaseError(f"key {_show(key)}: keys must be strings")
         if key not in allowed:
             if isinstance(value, Mapping):
                 what = f"table [{key}]"
@@ -661,6 +742,8 @@ def _read(text: str, source: str) -> Case:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise CaseError(f"{source}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise CaseError(f"{source}: not valid TOML here: {_TOO_DEEP}") from None
     return parse_case(data, source, title=_first_comment(text))
 
 
@@ -669,6 +752,9 @@ def load_case(source: Union[str, os.PathLike]) -> Case:
     path = Path(source)
     if path.is_file():
         try:
+            if path.stat().st_size > MAX_FILE_BYTES:
+                raise CaseError(f"{source}: {path.stat().st_size / 2**20:.0f} MiB is too large for "
+                                f"a case file (at most {MAX_FILE_BYTES // 2**20} MiB); is it a case?")
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as err:
             raise CaseError(f"{source}: cannot read the case file: {err}") from None
