@@ -10,6 +10,10 @@ def _generate(args):
         options["curvature_normalization"] = args.curvature
     try:
         return generate(args.root, options, check=args.check, rebuild=not args.no_build)
+    except ImportError as err:   # a plain `pip install ancf` has no SymPy / Jinja2
+        print(f"ancf generate: needs the derivation extras ({err.name or err} is missing): "
+              "pip install 'ancf[derive]'", file=sys.stderr)
+        return 2
     except GenerateError as err:
         print(f"ancf generate: {err}", file=sys.stderr)
         return 2
@@ -37,22 +41,46 @@ def _simulation(command):
     def run(args):
         import dataclasses
 
+        from ancf import budget
         from ancf.case import CaseError, Mesh, load_case
         from ancf.commands import COMMANDS, SimulationError
+        from ancf.guard import (Interrupted, OutputError, collect_warnings, describe, exit_code,
+                                output_folder, terminate_as_interrupt)
+
+        def say(text):
+            print(f"ancf {command}: {text}", file=sys.stderr)
         try:
             case = load_case(args.case)
+            if getattr(args, "mesh", None):
+                case = dataclasses.replace(case, mesh=Mesh(*args.mesh))
+            for mesh in getattr(args, "meshes", None) or [(case.mesh.n1, case.mesh.n2)]:
+                budget.check(dataclasses.replace(case, mesh=Mesh(*mesh)))
         except CaseError as err:
-            print(f"ancf {command}: {err}", file=sys.stderr)
+            say(err)
             return 2
-        if getattr(args, "mesh", None):
-            case = dataclasses.replace(case, mesh=Mesh(*args.mesh))
         extra = {"meshes": args.meshes} if command == "convergence" else {}
-        try:
-            COMMANDS[command](case, args.out, progress=not args.quiet, **extra)
-        except (CaseError, SimulationError) as err:
-            print(f"ancf {command}: {err}", file=sys.stderr)
-            return 1
-        return 0
+        base = {"command": command, "case": case.source, "title": case.title}
+        code, message = 0, None
+        with collect_warnings() as caught:
+            try:
+                with terminate_as_interrupt(), output_folder(args.out, base):
+                    COMMANDS[command](case, args.out, progress=not args.quiet, **extra)
+            except (OutputError, CaseError) as err:       # nothing was computed
+                code, message = 2, str(err)
+            except Interrupted as err:
+                code, message = exit_code(err.signum), str(err)
+            except KeyboardInterrupt as err:             # Ctrl-C or SIGTERM outside the steps
+                signum = getattr(err, "signum", 2)
+                code, message = exit_code(signum), f"interrupted ({'SIGTERM' if signum == 15 else 'SIGINT'})"
+            except SimulationError as err:
+                code, message = 1, str(err)
+            except OSError as err:                       # a full disk, a folder removed mid-run
+                code, message = 1, f"writing the results failed: {describe(err)}"
+        for line in caught.lines():
+            say(line)
+        if message:
+            say(message)
+        return code
     return run
 
 

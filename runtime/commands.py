@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ancf.dynamic import Integrator
+from ancf.guard import Interrupted, describe, signal_name, step_signals
 from ancf.model import PlateModel
 from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
@@ -14,7 +15,9 @@ from ancf.solvers import SimulationError, natural_modes, single_thread_blas, sol
 
 def system_of(case):
     """The plate, or the plate with its rigid bodies and joints."""
+    from ancf import budget
     from ancf.multibody import Mechanism
+    budget.check(case)     # again: --mesh and dataclasses.replace bypass parse_case
     plate = PlateModel.from_case(case)
     return Mechanism.from_case(case, plate) if case.bodies else plate
 
@@ -28,10 +31,12 @@ def _summary_on_failure(case, command, out):
     """A command that fails still leaves DIR/summary.json, saying where and why."""
     try:
         yield
-    except SimulationError as err:
+    except (SimulationError, OSError) as err:
         summary = _base_summary(case, command)
-        summary.update(status="failed", error=str(err))
-        write_summary(out, summary)
+        summary.update(status="failed", error=str(err) if isinstance(err, SimulationError) else
+                       f"writing the results failed: {describe(err)}")
+        with contextlib.suppress(OSError):   # a full disk may not take the summary either
+            write_summary(out, summary)
         raise
 
 
@@ -113,28 +118,40 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     if progress:
         from tqdm import tqdm
         bar = tqdm(total=n_steps, unit="step", desc="ancf run", leave=True)
-    error = None
+    error = stop = None
     try:
-        with single_thread_blas():
+        with single_thread_blas(), step_signals() as stop:
             for n in range(1, n_steps + 1):
                 h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
                 state = integ.advance(state, h)
-                if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0):
+                if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0) or stop.signum:
                     rec.record(state.t, state.u, integ.energies(state), n)
                 if bar:
                     bar.update()
+                if stop.signum:     # SIGINT / SIGTERM: the files end at this step
+                    break
     except SimulationError as err:
         error = f"{err}. Output up to t = {state.t:.6g} s is in {Path(out)}"
+    except OSError as err:
+        error = f"writing the results failed at t = {state.t:.6g} s: {describe(err)}"
     except Exception as err:  # a fault of ours: still keep what was written, and say so
         error = (f"unexpected {type(err).__name__} at t = {state.t:.6g} s: {err}. "
                  f"Output up to there is in {Path(out)}")
     finally:
         if bar:
             bar.close()
-        rec.close()
+        try:
+            rec.close()
+        except OSError as err:
+            error = error or f"writing the results failed at t = {state.t:.6g} s: {describe(err)}"
+    interrupted = stop is not None and stop.signum is not None and not error
+    if interrupted:
+        error = (f"interrupted by {signal_name(stop.signum)} at t = {state.t:.6g} s (step "
+                 f"{n} of {n_steps}); output up to there is in {Path(out)}")
     timing = integ.timing
     summary.update(
-        status="failed" if error else "ok", points=point_records(model, output_points, model.full(state.u)),
+        status="interrupted" if interrupted else "failed" if error else "ok",
+        points=point_records(model, output_points, model.full(state.u)),
         bodies=body_records(model, state.u),
         t=state.t, steps=timing.steps, wall_time_s=time.perf_counter() - t0,
         energies=integ.energies(state),
@@ -143,9 +160,24 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                 "factorizations": timing.factorizations})
     if error:
         summary["error"] = error
+    if interrupted:
+        summary["signal"] = signal_name(stop.signum)
     if plot:
-        rec.plot(title)
-    write_summary(out, summary)
+        try:
+            rec.plot(title)
+        except OSError as err:
+            summary["plot_error"] = describe(err)
+        info = rec.plot_info
+        if info and (info["points_drawn"] < info["points"] or info["samples_drawn"] < info["samples"]):
+            summary["plot"] = info      # the figures show a part: say which
+    try:
+        write_summary(out, summary)
+    except OSError as err:
+        if not error:
+            raise
+        error += f"; summary.json could not be written either ({describe(err)})"
+    if interrupted:
+        raise Interrupted(error, stop.signum)
     if error:
         raise SimulationError(error)
     return summary

@@ -50,7 +50,10 @@ def read_options(root):
 
 
 def _cache_key(root, options):
-    import sympy
+    try:
+        import sympy
+    except ImportError:
+        raise GenerateError("deriving the kernels needs SymPy: pip install 'ancf[derive]'") from None
     h = hashlib.sha256(sympy.__version__.encode())
     for f in sorted((Path(root) / "derive").glob("*.py")):
         h.update(f.name.encode() + f.read_bytes())

@@ -30,10 +30,16 @@ def body_records(model, q):
 
 
 def write_summary(out, summary):
+    """DIR/summary.json, written whole or not at all (temporary file, then rename), with the
+    warnings caught so far (ancf.guard.collect_warnings)."""
+    from ancf.guard import atomic_write, current_warnings, summary_written
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / "summary.json"
-    path.write_text(json.dumps(summary, indent=2) + "\n")
+    caught = current_warnings()
+    if caught:
+        summary = {**summary, "warnings": caught}
+    path = atomic_write(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    summary_written(path)
     return path
 
 
@@ -83,6 +89,10 @@ class VTKSeries:
             f"{rows}\n  </Collection>\n</VTKFile>\n")
 
 
+MAX_CURVES = 10      # output points drawn in a run's figures
+MAX_SAMPLES = 5000   # times drawn per curve (evenly thinned beyond, the last kept)
+
+
 class Recorder:
     """Time series of the output points and the energies, written row by row."""
 
@@ -106,6 +116,7 @@ class Recorder:
             self._body_rows.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"])
         self.vtk_every = vtk_every
         self.times, self.positions = [], []
+        self.plot_info = None
 
     def record(self, t, u, energies, step=0):
         """One row at time t; a VTK frame too when `step` is a multiple of vtk_every."""
@@ -135,16 +146,23 @@ class Recorder:
         and trajectory.png (their paths in space, as Fig. 8)."""
         if not self.times or not self.points:
             return None
-        t = np.array(self.times)
-        d = np.array(self.positions) - self.ref[None]
+        # Many points or rows cost minutes of Matplotlib and show nothing more: draw the
+        # first MAX_CURVES points at up to MAX_SAMPLES times, and say so.
+        shown, n = min(len(self.points), MAX_CURVES), len(self.times)
+        rows = np.unique(np.r_[np.arange(0, n, -(-n // MAX_SAMPLES)), n - 1])
+        self.plot_info = {"points": len(self.points), "points_drawn": shown, "samples": n, "samples_drawn": len(rows)}
+        if shown < len(self.points):
+            title = f"{title}\n(the first {shown} of {len(self.points)} output points)".lstrip()
+        t = np.array(self.times)[rows]
+        pos = np.array([self.positions[i][:shown] for i in rows])
+        d = pos - self.ref[None, :shown]
         path = self.out / "displacements.png"
-        component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points)],
+        component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points[:shown])],
                        "u{} (m)", title)
         import matplotlib.pyplot as plt
         # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
-        pos = np.array(self.positions)
         fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
-        for i, p in enumerate(self.points):
+        for i, p in enumerate(self.points[:shown]):
             axes[0].plot(pos[:, i, 0], pos[:, i, 2], label=f"p = ({p[0]:g}, {p[1]:g})")
             axes[1].plot(pos[:, i, 1], pos[:, i, 2])
         for ax, (h, name) in zip(axes, (("x", "side view"), ("y", "front view"))):
