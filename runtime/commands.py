@@ -133,7 +133,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     except SimulationError as err:
         error = f"{err}. Output up to t = {state.t:.6g} s is in {Path(out)}"
     except OSError as err:
-        error = f"writing the results failed at t = {state.t:.6g} s: {describe(err)}"
+        error = f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: {describe(err)}"
     except Exception as err:  # a fault of ours: still keep what was written, and say so
         error = (f"unexpected {type(err).__name__} at t = {state.t:.6g} s: {err}. "
                  f"Output up to there is in {Path(out)}")
@@ -143,7 +143,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         try:
             rec.close()
         except OSError as err:
-            error = error or f"writing the results failed at t = {state.t:.6g} s: {describe(err)}"
+            error = error or f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: {describe(err)}"
     interrupted = stop is not None and stop.signum is not None and not error
     if interrupted:
         error = (f"interrupted by {signal_name(stop.signum)} at t = {state.t:.6g} s (step "
@@ -166,7 +166,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         try:
             rec.plot(title)
         except OSError as err:
-            summary["plot_error"] = describe(err)
+            summary["plot_error"] = f"the figures in {Path(out)} could not be written: {describe(err)}"
         info = rec.plot_info
         if info and (info["points_drawn"] < info["points"] or info["samples_drawn"] < info["samples"]):
             summary["plot"] = info      # the figures show a part: say which

@@ -136,6 +136,9 @@ def atomic_write(path, text):
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)     # as open() would create it, not mkstemp's 0600
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
             fh.flush()
@@ -172,13 +175,14 @@ class Warnings:
         self.seen = {}
 
     def add(self, message, category, filename=None, lineno=None, file=None, line=None):
-        first = str(message).strip().splitlines()[0] if str(message).strip() else ""
-        key = (category.__name__, first[:300])
-        self.seen[key] = self.seen.get(key, 0) + 1
+        first = str(message).strip().splitlines()[0][:300] if str(message).strip() else ""
+        key = (category.__name__, _in_words(category.__name__, first))   # one entry per meaning
+        example, count = self.seen.get(key, (first, 0))
+        self.seen[key] = (example, count + 1)
 
     def records(self):
-        return [{"category": c, "message": m, "text": _in_words(c, m), "count": n}
-                for (c, m), n in self.seen.items()]
+        return [{"category": c, "message": m, "text": text, "count": n}
+                for (c, text), (m, n) in self.seen.items()]
 
     def lines(self):
         return [f"warning: {r['text']} ({r['category']}"
