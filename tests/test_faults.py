@@ -1,0 +1,191 @@
+"""Faults around real runs, through the command line: signals, shared and unusable output
+folders, a full disk, warnings, many output points, generate without SymPy."""
+import csv
+import json
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from ancf.case import load_case
+from ancf.cli import main
+
+FREE = open(load_case("free_plate").source).read()
+
+
+def case_file(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def long_run(tmp_path):
+    """A 100 s run (50 000 steps) in a subprocess, returned once it has written 30 rows."""
+    path = case_file(tmp_path, "long.toml", FREE.replace("t_end = 1.0", "t_end = 100.0"))
+    out = tmp_path / "o"
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
+                            stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 60
+    while not ((out / "points.csv").is_file() and len((out / "points.csv").read_text().splitlines()) > 30):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read() if proc.poll() else "slow"
+        time.sleep(0.1)
+    return proc, path, out
+
+
+def rows(path):
+    return list(csv.reader(open(path)))
+
+
+def assert_stopped_cleanly(proc, out, signum):
+    err = proc.communicate(timeout=60)[1]
+    assert proc.returncode == 128 + signum and "Traceback" not in err
+    name = signal.Signals(signum).name
+    assert err.strip().splitlines() == [err.strip()] and f"interrupted by {name} at t = " in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted" and s["signal"] == name and 0 < s["t"] < 100
+    points, energies = rows(out / "points.csv"), rows(out / "energies.csv")
+    # complete to the last step: a row per step from t = 0, every row whole, the last at the summary's t
+    assert len(points) == len(energies) == s["steps"] + 2
+    assert all(len(r) == 4 for r in points[1:]) and all(len(r) == 6 for r in energies[1:])
+    assert abs(float(points[-1][0]) - s["t"]) < 1e-9 and float(energies[-1][0]) == float(points[-1][0])
+    assert [float(v) for v in points[-1][1:]] == pytest.approx(s["points"][0]["position"], abs=1e-11)
+    assert (out / "displacements.png").stat().st_size > 10_000 and (out / "trajectory.png").is_file()
+    assert not [p for p in os.listdir(out) if p.endswith(".tmp")]
+
+
+def test_sigint_ends_a_run_at_a_step_boundary(tmp_path):
+    proc, _, out = long_run(tmp_path)
+    proc.send_signal(signal.SIGINT)
+    assert_stopped_cleanly(proc, out, signal.SIGINT)
+
+
+def test_sigterm_and_a_second_run_into_the_same_folder(tmp_path, capsys):
+    proc, path, out = long_run(tmp_path)
+    # the folder is in use: a second run is refused before it does anything
+    before = (out / "points.csv").read_text()
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err == f"ancf run: output folder {out} is in use by another ancf run (pid {proc.pid}); " \
+                  "wait for it to finish or choose another --out\n"
+    assert (out / "points.csv").read_text().startswith(before)
+    proc.send_signal(signal.SIGTERM)
+    assert_stopped_cleanly(proc, out, signal.SIGTERM)
+    # the lock went with the process
+    short = case_file(tmp_path, "short.toml", FREE.replace("t_end = 1.0", "t_end = 0.01"))
+    assert main(["run", str(short), "--out", str(out), "--quiet"]) == 0
+    assert json.loads((out / "summary.json").read_text())["status"] == "ok"
+
+
+def test_interrupt_outside_the_steps_still_leaves_a_summary(tmp_path, monkeypatch):
+    import ancf.commands
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(ancf.commands, "solve_static", interrupted)
+    assert main(["static", "free_plate", "--out", str(tmp_path / "s"), "--quiet"]) == 130
+    s = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert s["status"] == "interrupted" and s["signal"] == "SIGINT" and s["command"] == "static"
+
+
+def test_unusable_output_folders_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    import ancf.commands
+    monkeypatch.setattr(ancf.commands, "system_of", lambda case: pytest.fail("solved before checking --out"))
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    for out, message in ((afile, f"output folder {afile} is a file, not a folder"),
+                         (afile / "sub", f"output folder {afile / 'sub'} is under {afile}, which is a file"),
+                         ("/proc/ancf-test", "cannot create the output folder /proc/ancf-test: ")):
+        assert main(["static", "free_plate", "--out", str(out), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"ancf static: {message}") and err.count("\n") == 1, err
+    assert afile.read_text() == "x"
+
+
+def test_an_immutable_output_folder(tmp_path, capsys):
+    out = tmp_path / "frozen"
+    out.mkdir()
+    if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(out)], capture_output=True).returncode:
+        pytest.skip("chattr +i is not available here (needs root on a file system with attributes)")
+    try:
+        assert main(["static", "free_plate", "--out", str(out), "--quiet"]) == 2
+        assert capsys.readouterr().err.startswith(f"ancf static: cannot write in the output folder {out}: ")
+    finally:
+        subprocess.run(["chattr", "-i", str(out)], check=True)
+
+
+def test_a_full_disk_is_reported_with_the_path_and_a_summary(tmp_path):
+    out = tmp_path / "o"
+
+    def small_files():   # every file this process writes stops at 20 kB: a full disk, for it
+        resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
+    done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", "free_plate", "--out", str(out), "--quiet"],
+                          preexec_fn=small_files, capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, OMP_NUM_THREADS="1"))
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert done.stderr.startswith(f"ancf run: writing the results in {out} failed at t = ")
+    assert done.stderr.strip().endswith("File too large") and done.stderr.count("\n") == 1
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and "File too large" in s["error"] and s["t"] < 1.0
+
+
+def test_warnings_are_said_once_in_words_and_kept_in_the_summary(tmp_path, capsys):
+    path = case_file(tmp_path, "cjk.toml", FREE.replace('title = "Free clamped plate"', 'title = "薄板の試験"')
+                     .replace("t_end = 1.0", "t_end = 0.004"))
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert err == "ancf run: warning: the title has characters the plot's font lacks; they show as empty " \
+                  "boxes in the figures (UserWarning, 20 times)\n"
+    (w,) = json.loads((tmp_path / "o" / "summary.json").read_text())["warnings"]
+    assert w["category"] == "UserWarning" and "missing from font" in w["message"] and w["count"] == 20
+
+
+def test_a_singular_static_problem_warns_in_words(tmp_path, capsys):
+    # a weight on a spherical joint has no static stiffness about it: LAPACK warns, Newton fails
+    text = open(load_case("loaded_plate").source).read().replace('joint = "fixed"', 'joint = "spherical"')
+    path = case_file(tmp_path, "sph.toml", text + "\n").resolve()
+    assert main(["static", str(path), "--out", str(tmp_path / "s"), "--quiet"]) == 1
+    warning, error = capsys.readouterr().err.splitlines()
+    assert warning.startswith("ancf static: warning: a linear solve met a singular or ill-conditioned matrix")
+    assert "(LinAlgWarning, " in warning and "Newton did not converge" in error
+    s = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert s["status"] == "failed" and s["warnings"][0]["category"] == "LinAlgWarning"
+
+
+def test_many_output_points_plot_quickly_and_say_what_is_drawn(tmp_path):
+    points = ", ".join(f"[{0.4 * i / 99:.6f}, {0.2 * j / 19:.6f}]" for i in range(100) for j in range(20))
+    text = FREE.replace("t_end = 1.0", "t_end = 0.004").replace("points = [[0.4, 0.1]]", f"points = [{points}]")
+    t0 = time.perf_counter()
+    assert main(["run", str(case_file(tmp_path, "many.toml", text)), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert time.perf_counter() - t0 < 20
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert len(s["points"]) == 2000 and s["plot"] == {"points": 2000, "points_drawn": 10, "samples": 3,
+                                                       "samples_drawn": 3}
+    assert len(rows(tmp_path / "o" / "points.csv")[0]) == 1 + 3 * 2000
+
+
+def test_generate_without_the_derivation_extras(capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "sympy", None)    # `import sympy` now fails, as without it
+    monkeypatch.setitem(sys.modules, "jinja2", None)
+    assert main(["generate", "--check"]) == 2
+    assert "pip install 'ancf[derive]'" in capsys.readouterr().err
+
+
+def test_summary_is_replaced_whole(tmp_path):
+    from ancf.output import write_summary
+    path = write_summary(tmp_path, {"status": "ok"})
+    write_summary(tmp_path, {"status": "failed"})
+    assert json.loads(path.read_text()) == {"status": "failed"}
+    assert sorted(os.listdir(tmp_path)) == ["summary.json"]
+    assert path.stat().st_mode & 0o777 == 0o666 & ~_umask()
+
+
+def _umask():
+    old = os.umask(0)
+    os.umask(old)
+    return old
