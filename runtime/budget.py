@@ -49,7 +49,21 @@ def size_text(n: float) -> str:
 
 
 def available_memory() -> float:
-    """MemAvailable from /proc/meminfo, else the physical memory, else no limit."""
+    """MemAvailable from /proc/meminfo (else the physical memory), or a container's
+    cgroup limit when that is lower."""
+    return min(_meminfo(), _cgroup_limit())
+
+
+def _cgroup_limit() -> float:
+    try:
+        with open("/sys/fs/cgroup/memory.max") as fh:
+            text = fh.read().strip()
+        return float(text) if text.isdigit() else float("inf")
+    except (OSError, ValueError):
+        return float("inf")
+
+
+def _meminfo() -> float:
     try:
         with open("/proc/meminfo") as fh:
             for line in fh:

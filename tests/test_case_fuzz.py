@@ -75,10 +75,11 @@ def mutated_cases(draw):
             factor = 10.0 ** draw(st.integers(-6, 6)) * draw(st.sampled_from([1, -1, 0.5]))
             if isinstance(v, bool) or not isinstance(v, (int, float, list)):
                 target[key] = draw(values)
-            elif isinstance(v, list):
-                target[key] = [x * factor if isinstance(x, (int, float)) else x for x in v]
+            elif isinstance(v, list):   # (an earlier mutation may have left a huge int here)
+                target[key] = [x * factor if isinstance(x, (int, float)) and abs(x) < 1e300 else x for x in v]
             else:
-                target[key] = v * factor if isinstance(v, float) else max(1, int(v * abs(factor)) % 50)
+                target[key] = (v * factor if isinstance(v, float) else
+                               max(1, int(v % 10**6 * abs(factor)) % 50))
         elif kind == "delete" and target:
             del target[draw(st.sampled_from(sorted(target)))]
         elif kind == "misspell" and target:
