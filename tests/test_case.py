@@ -70,7 +70,7 @@ def test_defaults():
     assert c.gravity == (0.0, 0.0, -9.81)
     assert c.boundaries == c.loads == c.bodies == ()
     assert c.damping == case.Damping("none")
-    assert c.solver == case.Solver("generalized-alpha", 1e-3, 1.0, 0.8, 10, "full", 1e-8, 30, 5)
+    assert c.solver == case.Solver("generalized-alpha", 1e-3, 1.0, 0.8, 10, "modified", 1e-8, 30, 5)
     assert c.modes == case.Modes(6, "undeformed")
     assert c.output == case.Output(((0.4, 0.1),), 10, True, 1)
     assert c.source == "<dict>" and c.title is None
