@@ -81,3 +81,11 @@ class StorageMap:
             raise ValueError(f"storage {kind!r}: expected dense, banded or sparse")
         self.kind = kind
         self.positions = positions.reshape(ne, k, k)
+        self._rows, self._cols, self._keep, self.n = rows, cols, a._mat_keep, n
+
+    def to_dense(self, values):
+        """The reduced matrix held in `values` (this storage), as a dense array."""
+        D = np.zeros((self.n, self.n))
+        where = self.positions.ravel()[self._keep]
+        D[self._rows, self._cols] = values[where]
+        return D

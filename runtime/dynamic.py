@@ -86,7 +86,7 @@ class Integrator:
     dt: float
     rho_inf: float = 0.8
     method: str = "generalized-alpha"
-    newton: str = "full"          # full | modified (reuse the factorisation)
+    newton: str = "modified"      # modified: reuse the factorisation while it contracts; full: fresh each iterate
     tol: float = 1e-8
     max_iter: int = 30
     compiled: bool = True         # the compiled step (ancf.stepper); False: the Python reference

@@ -546,6 +546,15 @@ cdef class Stepper:
         self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, load, tangent, True, bp, gp)
         return np.array(self.r), np.array(self.phi[:self.m])
 
+    def newton_matrix(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double bp,
+                      double gp, bint exact=True):
+        """(plate block values in the storage, W (n × nw), C (nw × nw)) of the Newton matrix at
+        (q, v, q̈, λ), for checks against the Python assembly (StorageMap.to_dense)."""
+        self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, 1.0, True, exact, bp, gp)
+        n, nw = self.n, self.nw
+        return (np.array(self.S), np.array(self.W[:n * nw]).reshape(nw, n).T,
+                np.array(self.Cc[:nw * nw]).reshape(nw, nw).T)
+
     def damping_power(self, double[::1] u, double[::1] v):
         """Q_dᵀ v of the plate at (u, v)."""
         cdef double[::1] zero = np.zeros(self.N)

@@ -1,0 +1,143 @@
+"""The compiled step (ancf.stepper) against the Python reference step of ancf.dynamic."""
+import numpy as np
+import pytest
+
+from ancf.dynamic import Integrator
+from ancf.generated import multibody_kernels as mk
+from ancf.model import DampingModel, PlateModel
+from ancf.multibody import Mechanism, RigidBody
+from ancf.solvers import newton_matrix, single_thread_blas
+from ancf.stepper import Stepper
+
+rng = np.random.default_rng(5)
+DAMPING = {"none": DampingModel(), "mass-proportional": DampingModel("mass-proportional", alpha=2.0),
+           "quadratic": DampingModel("quadratic", alpha1=0.53, alpha2=3.61),
+           "quadratic-mass": DampingModel("quadratic-mass", beta1=0.17, beta2=0.85)}
+
+
+def plate(damping="none", n1=4, n2=2, g=-9.81):
+    return PlateModel(0.4, 0.2, 4e-4, n1, n2, 7554, 189e9, boundaries=[("p1=0", "clamped")],
+                      gravity=(0, 0, g), damping=DAMPING[damping])
+
+
+def mechanism(joint="fixed", orientation="euler-parameters", damping="quadratic", axis=(0.0, 1.0, 0.0)):
+    p = plate(damping)
+    offset = (0.0015, 0.0015, 0.0187)
+    body = RigidBody(0.26, (82.1e-6, 72.9e-6, 149e-6), tuple(np.array([0.4, 0.1, 0.0]) + offset), (0.4, 0.1),
+                     joint, offset, axis, orientation)
+    return Mechanism(p, [body])
+
+
+def random_state(system, size=1e-3):
+    q = system.q0() + size * rng.standard_normal(system.n)
+    return q, 0.3 * rng.standard_normal(system.n), 50 * rng.standard_normal(system.n), rng.standard_normal(system.m)
+
+
+SYSTEMS = [("plate", d) for d in DAMPING] + [("mechanism", j) for j in ("fixed", "spherical", "revolute")] + [
+    ("cardan", "fixed")]
+
+
+def build(kind, variant):
+    if kind == "plate":
+        return plate(variant)
+    return mechanism(variant, "cardan" if kind == "cardan" else "euler-parameters")
+
+
+@pytest.mark.parametrize("kind,variant", SYSTEMS)
+def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, variant):
+    system = build(kind, variant)
+    q, v, acc, lam = random_state(system)
+    bp, gp = 3.1e5, 1.2e3
+    ref = system.residual(q, v, acc, lam, bp, gp, True)
+    st = Stepper(system.step_layout())
+    r, phi = st.residual(q, v, acc, lam)
+    assert np.abs(r - ref.r).max() < 1e-12 * ref.scale
+    assert np.abs(phi - ref.phi).max(initial=0.0) < 1e-14
+    # The Newton matrix: plate block from the storage, the border, the corner, in one.
+    A_ref = newton_matrix(ref, bp)
+    A_ref = A_ref if isinstance(A_ref, np.ndarray) else A_ref.toarray()
+    S, W, C = st.newton_matrix(q, v, acc, lam, bp, gp)
+    plate_block = system.step_layout()["storage"].to_dense(S)
+    A = np.block([[plate_block, W], [W.T, C]]) if W.size else plate_block
+    # Σ λ ∂²Φ is a central difference in both: equal to its round-off, far below the rest.
+    assert np.abs(A - A_ref).max() < 1e-9 * np.abs(A_ref).max()
+
+
+@pytest.mark.parametrize("storage", ["dense", "banded", "sparse"])
+def test_every_storage_gives_the_same_steps(storage):
+    system = mechanism("fixed")
+    runs = {}
+    for kind in ("dense", storage):
+        integ = Integrator(system, 2e-3, 0.8, newton="full")
+        integ._stepper = Stepper(system.step_layout(storage=kind))
+        s = integ.initial_state()
+        with single_thread_blas():
+            for _ in range(20):
+                s = integ.advance(s, 2e-3)
+        runs[kind] = s.u
+    assert np.abs(runs[storage] - runs["dense"]).max() < 1e-11
+
+
+def tip_history(system, steps, dt, **kw):
+    integ = Integrator(system, dt, 0.8, **kw)
+    P = system.point_matrix([(0.4, 0.1)])
+    s = integ.initial_state()
+    z = []
+    with single_thread_blas():
+        for _ in range(steps):
+            s = integ.advance(s, dt)
+            z.append((P @ system.full(s.u))[2])
+    return integ, np.array(z)
+
+
+@pytest.mark.parametrize("kind,variant", [("plate", "quadratic"), ("plate", "quadratic-mass"),
+                                          ("mechanism", "fixed"), ("mechanism", "revolute"), ("cardan", "fixed")])
+def test_compiled_trajectories_follow_the_python_full_newton_ones(kind, variant):
+    # The plate, or the paper's weight on it, released flat: 50 steps of 2 ms, a fall of
+    # several centimetres at the tip.
+    system = build(kind, variant)
+    _, ref = tip_history(system, 50, 2e-3, newton="full", compiled=False)
+    swing = np.abs(ref).max()
+    assert swing > 0.01
+    for newton in ("full", "modified"):
+        integ, z = tip_history(system, 50, 2e-3, newton=newton)
+        # Each step converges to tol·length = 4e-9 m; over 50 steps the two paths agree to
+        # what that tolerance lets accumulate.
+        assert np.abs(z - ref).max() < 1e-6 * swing, newton
+        if newton == "modified":
+            assert integ.timing.factorizations < integ.timing.iterations
+
+
+def test_modified_newton_refreshes_on_a_new_step_size():
+    system = plate("none", g=-1e-3)      # a small vibration: the matrix carries over
+    integ = Integrator(system, 1e-3, 0.8)
+    st = integ._stepper
+    s = integ.initial_state()
+    with single_thread_blas():
+        for _ in range(20):
+            s = integ.advance(s, 1e-3)
+        carried = st.factorizations
+        assert carried <= 2 and st.refreshes_dt == 0
+        s = integ.advance(s, 5e-4)
+        assert st.refreshes_dt == 1 and st.factorizations == carried + 1
+        for _ in range(5):
+            s = integ.advance(s, 5e-4)
+        assert st.factorizations == carried + 1            # and carries on with the new one
+
+
+def test_modified_newton_takes_back_increments_that_make_things_worse():
+    # The plate falling from flat: the matrix of the last step turns the rotated membrane
+    # stiffness against the motion, so its increment is taken back and the matrix refreshed.
+    system = plate("none")
+    integ, z = tip_history(system, 60, 2e-3)
+    _, ref = tip_history(system, 60, 2e-3, newton="full", compiled=False)
+    st = integ._stepper
+    assert st.rollbacks > 0
+    assert np.abs(z - ref).max() < 1e-6 * np.abs(ref).max()
+
+
+def test_a_kernel_of_another_signature_is_refused():
+    layout = plate().step_layout()
+    layout["element"] = mk.JOINT
+    with pytest.raises(ValueError):
+        Stepper(layout)
