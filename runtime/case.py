@@ -151,6 +151,8 @@ class Solver:
     tol: float = 1e-8      # relative residual
     max_iter: int = 30
     gauss: int = 5
+    tol_time: float = 0.0  # local error per step / plate size under error control; 0: fixed dt
+    dt_max: float = 0.0    # the largest step error control may take; 0: t_end / 20
 
 
 @dataclass(frozen=True)
@@ -567,12 +569,15 @@ def _damping(data) -> Damping:
     return Damping(model, **values)
 
 
+TIME_TOL_RANGE = (1e-12, 1e-2)
+
+
 def _solver(data) -> Solver:
     if data is None:
         return Solver()
     d = Solver()
     t = _Table("[solver]", data, ("method", "dt", "t_end", "rho_inf", "load_steps", "newton",
-                                  "tol", "max_iter", "gauss"))
+                                  "tol", "max_iter", "gauss", "tol_time", "dt_max"))
     method = t.choice("method", METHODS, default=d.method)
     dt = t.positive("dt", default=d.dt)
     t_end = t.positive("t_end", default=d.t_end)
@@ -592,7 +597,25 @@ def _solver(data) -> Solver:
                                 "(below that round-off cannot meet it; a tol near 1 accepts "
                                 "a step that has not moved)"),
                   t.integer("max_iter", default=d.max_iter),
-                  t.integer("gauss", default=d.gauss, lo=2, hi=10))
+                  t.integer("gauss", default=d.gauss, lo=2, hi=10),
+                  *_error_control(t, dt, t_end))
+
+
+def _error_control(t, dt, t_end):
+    """(tol_time, dt_max): error-controlled steps, with dt the first one."""
+    if not t.has("tol_time"):
+        if t.has("dt_max"):
+            t.fail("dt_max", "applies only with error control: set tol_time too")
+        return 0.0, 0.0
+    tol = t.number("tol_time", lo=TIME_TOL_RANGE[0], hi=TIME_TOL_RANGE[1],
+                   what=f"a local error per step relative to the plate's size, in "
+                        f"[{TIME_TOL_RANGE[0]:g}, {TIME_TOL_RANGE[1]:g}]")
+    dt_max = t.positive("dt_max", default=t_end / 20) if t.has("dt_max") else t_end / 20
+    if dt_max < dt:
+        if t.has("dt_max"):
+            t.fail("dt_max", f"must be ≥ dt = {dt:g} (the first step)")
+        dt_max = dt
+    return tol, dt_max
 
 
 def _modes(data) -> Modes:

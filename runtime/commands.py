@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ancf.dynamic import Integrator
+from ancf.dynamic import Integrator, StepControl
 from ancf.guard import Interrupted, describe, signal_name, step_signals
 from ancf.model import PlateModel
 from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
@@ -59,7 +59,9 @@ def _static(case, out, progress):
                    load_steps=result.load_steps, iterations=result.iterations,
                    wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
     if case.output.vtk_every:
-        VTKSeries(out, model).write(1.0, x, q=result.u)
+        series = VTKSeries(out, model)
+        series.write(1.0, x, q=result.u)
+        series.close()
     write_summary(out, summary)
     return summary
 
@@ -93,6 +95,7 @@ def _modes(case, out, progress):
             mode[plate.free] = shape[:plate.n]
             amp = 0.05 * plate.length / max(np.abs(series.P @ mode).max(), 1e-300)
             series.write(len(series.frames) + 1, x + amp * mode)   # "time" = mode number
+        series.close()
     if progress:
         for i, f in enumerate(result.frequencies_hz, 1):
             print(f"mode {i}: {f:.6g} Hz")
@@ -110,6 +113,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                        solver.tol, solver.max_iter)
     rec = Recorder(out, model, output_points, vtk_every, fields)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
+    control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
     t0 = time.perf_counter()
     state = integ.initial_state()
     rec.record(state.t, state.u, integ.energies(state), v=state.v)
@@ -117,17 +121,25 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     bar = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=n_steps, unit="step", desc="ancf run", leave=True)
+        bar = (tqdm(total=solver.t_end, unit="s", desc="ancf run", leave=True,
+                    bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]") if control
+               else tqdm(total=n_steps, unit="step", desc="ancf run", leave=True))
     error = stop = None
     try:
         with single_thread_blas(), step_signals() as stop:
-            for n in range(1, n_steps + 1):
-                h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
-                state = integ.advance(state, h)
-                if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0) or stop.signum:
+            n, h = 0, solver.dt
+            while n < n_steps if not control else state.t < solver.t_end * (1 - 1e-12):
+                n += 1
+                if control:
+                    h = min(h, solver.t_end - state.t)
+                    state, h = control.step(integ, state, h)
+                else:
+                    state = integ.advance(state, min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt)
+                last = n == n_steps if not control else state.t >= solver.t_end * (1 - 1e-12)
+                if n % every == 0 or last or (vtk_every and n % vtk_every == 0) or stop.signum:
                     rec.record(state.t, state.u, integ.energies(state), n, state.v)
                 if bar:
-                    bar.update()
+                    bar.update(state.t - bar.n if control else 1)
                 if stop.signum:     # SIGINT / SIGTERM: the files end at this step
                     break
     except SimulationError as err:
@@ -147,7 +159,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     interrupted = stop is not None and stop.signum is not None and not error
     if interrupted:
         error = (f"interrupted by {signal_name(stop.signum)} at t = {state.t:.6g} s (step "
-                 f"{n} of {n_steps}); output up to there is in {Path(out)}")
+                 f"{n}" + ("" if control else f" of {n_steps}") + f"); output up to there is in {Path(out)}")
     timing = integ.timing
     summary.update(
         status="interrupted" if interrupted else "failed" if error else "ok",
@@ -158,6 +170,10 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         timing={"assembly_s": timing.assembly, "factorization_s": timing.factorization,
                 "solve_s": timing.solve, "python_s": timing.python(), "newton_iterations": timing.iterations,
                 "factorizations": timing.factorizations})
+    if control:
+        summary["steps"] = timing.steps - control.rejected
+        summary["error_control"] = {"tol_time": solver.tol_time, "dt_max": solver.dt_max,
+                                    "rejected_steps": control.rejected}
     if error:
         summary["error"] = error
     if interrupted:

@@ -78,6 +78,7 @@ class State:
     dissipated: float = 0.0
     damping_power: float = 0.0
     scale: float = 1e-300  # force scale of this (converged) state, for the next step's test
+    error: float = 0.0     # local error estimate of the step that led here (error control only)
 
 
 @dataclass
@@ -117,7 +118,7 @@ class Integrator:
 
     def energies(self, s):
         """Kinetic, strain, external (dead-load potential) and dissipated energy, and their sum."""
-        e = self.model.energies(s.u, s.v)
+        e = self.model.energies(s.u, s.v, self._stepper)
         e["dissipated"] = s.dissipated
         e["total"] = e["kinetic"] + e["strain"] + e["external"] + s.dissipated
         return e
@@ -251,3 +252,54 @@ class Integrator:
                     f"a larger max_iter, rho_inf < 1 for more numerical damping, or newton = \"full\"") from None
             mid = self.advance(s, h / 2, depth + 1)
             return self.advance(mid, h / 2, depth + 1)
+
+
+# The step-size controller: safety factor, growth limit, estimates it looks back on, and
+# how far above target a step may land before it is redone.
+SAFETY, MAX_GROWTH, HISTORY, REDO = 0.8, 1.5, 5, 2.0
+
+
+@dataclass
+class StepControl:
+    """Error-controlled step sizes for generalized-α (an option; fixed steps are the default).
+
+    The local error of the positions is estimated as h²·|β − 1/6|·max|a_{n+1} − a_n| over the
+    position coordinates (Zienkiewicz & Xie's estimate for Newmark, here with the
+    acceleration-like variable a that generalized-α's position update uses); tol·length is
+    its target. The estimate is noisy (numerically damped high frequencies), so h follows the
+    (target/error)^(1/3) rule from the largest of the last few estimates: it shrinks as soon
+    as one is above target, grows (by 25 % or more; each new h costs a factorisation) only
+    when all are well below it, and a step more than twice above target is redone.
+    """
+    tol: float
+    h_max: float
+    h_min: float = 1e-12
+    rejected: int = 0
+    recent: list = field(default_factory=list)
+
+    def step(self, integ, s, h):
+        """(the accepted state, the next step size) from s with a first try of h."""
+        limit = self.tol * integ.model.length
+        positions = integ.model.position_coordinates()
+        weight = abs(integ.beta - 1 / 6)
+        while True:
+            new = integ.advance(s, h)
+            error = h * h * weight * float(np.abs(new.acc[positions] - s.acc[positions]).max(initial=0.0))
+            if error <= REDO * limit:
+                break
+            self.rejected += 1
+            self.recent.clear()
+            h *= max(0.2, SAFETY * (limit / error) ** (1 / 3))
+            if h < self.h_min:
+                raise SimulationError(f"error control: the step fell below {self.h_min:g} s at t = {s.t:.6g} s "
+                                      f"(local error {error:.3e} m against {limit:.3e} m); raise [solver] tol_time")
+        new.error = error
+        self.recent = (self.recent + [error])[-HISTORY:]
+        factor = SAFETY * (limit / max(max(self.recent), 1e-300)) ** (1 / 3)
+        if error > limit:
+            h *= max(0.5, factor)
+            self.recent.clear()
+        elif factor > 1.25 and len(self.recent) == HISTORY:
+            h = min(h * min(factor, MAX_GROWTH), self.h_max)
+            self.recent.clear()
+        return new, h

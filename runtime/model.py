@@ -232,6 +232,10 @@ class PlateModel:
     def mass_matrix(self, q=None):
         return self.M
 
+    def position_coordinates(self):
+        """Indices among the unknowns of the nodal positions r (not the slopes)."""
+        return np.flatnonzero((self.free % NODAL) < 3)
+
     def step_layout(self, storage=None, threads=None):
         """What the compiled step (ancf.stepper.Stepper) needs of this plate: the element
         kernel, the element-to-unknown map, tables, loads, damping and the Newton matrix's
@@ -246,7 +250,7 @@ class PlateModel:
         return {"element": plate_kernels.ELEMENT_KERNEL, "n": self.n, "red": red,
                 "xfix": np.where(red < 0, self.x0[dofs], 0.0),
                 "ta": el.ta, "wa": el.wa, "tb": el.tb, "wb": el.wb, "params": el.params,
-                "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F),
+                "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F), "u0": self.u0(),
                 "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
                 "damping": DAMPING_MODELS.index(d.model),
                 "damping_coefficients": (d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2),
@@ -274,7 +278,11 @@ class PlateModel:
         acc = factorize(self.M)(self.F - self.internal_force(u) - Qd)
         return acc, np.zeros(0), float(Qd @ v)
 
-    def energies(self, u, v):
+    def energies(self, u, v, stepper=None):
+        """Kinetic, strain and external (dead-load potential) energy; from the compiled
+        `stepper` of this plate when given (the same sums, without the Python)."""
+        if stepper is not None:
+            return dict(zip(("kinetic", "strain", "external"), stepper.plate_energies(u, v)))
         return {"kinetic": 0.5 * float(v @ (self.M @ v)), "strain": self.strain_energy(u),
                 "external": -float(self.F @ (u - self.u0()))}
 

@@ -248,6 +248,12 @@ class Mechanism:
         return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power,
                         max(plate.external, *weights))
 
+    def position_coordinates(self):
+        """Indices in q of the plate's nodal positions and the bodies' centres of mass."""
+        return np.concatenate([self.plate.position_coordinates()]
+                              + [np.arange(self.body_slice(k)[0].start, self.body_slice(k)[0].stop)
+                                 for k in range(len(self.bodies))])
+
     def step_layout(self, storage=None, threads=None):
         """The plate's layout for the compiled step, with the bodies and joints as its border."""
         L = self.plate.step_layout(storage, threads)
@@ -300,8 +306,8 @@ class Mechanism:
         sol = DirectSolver(symmetric=False).factorize(K)(np.concatenate([-res.r, -gamma]))
         return sol[:self.n], sol[self.n:], res.power
 
-    def energies(self, q, v):
-        e = self.plate.energies(q[:self.np], v[:self.np])
+    def energies(self, q, v, stepper=None):
+        e = self.plate.energies(q[:self.np], v[:self.np], stepper)
         A = np.empty((3, 3))
         g = self.plate.gravity
         for k, (b, o) in enumerate(zip(self.bodies, self._kind)):

@@ -5,6 +5,7 @@ Rows are flushed as they are recorded, so a run that stops early leaves readable
 """
 import csv
 import json
+import time
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -65,6 +66,9 @@ def component_plot(path, series, ylabel, title):
     plt.close(fig)
 
 
+COLLECTION_EVERY_S = 0.5    # wall time between rewrites of plate.pvd during a run
+
+
 class VTKSeries:
     """Deformed mid-surface frames with their fields (.vtu, via meshio; ancf.fields), the
     rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd)."""
@@ -76,7 +80,7 @@ class VTKSeries:
         points, self.quads = model.surface_grid(per_element)
         self.fields = FieldSampler(model, points)
         self.P = self.fields.P
-        self.frames = []
+        self.frames, self._rows, self._written = [], [], -float("inf")
 
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
@@ -84,18 +88,25 @@ class VTKSeries:
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
         name = f"plate_{len(self.frames):05d}.vtu"
-        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / name)
+        # Uncompressed: zlib took longer than the step itself on small meshes.
+        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(
+            self.dir / name, compression=None)
         names = [name]
         frames = body_frames(self.model, q) if q is not None else []
         if frames:
             names.append(f"bodies_{len(self.frames):05d}.vtu")
-            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1])
+            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1], compression=None)
         self.frames.append((t, names))
-        self._collection()
+        self._rows += [f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>'
+                       for part, n in enumerate(names)]
+        # The collection is rewritten whole, so at most twice a second (and on close).
+        if time.perf_counter() - self._written > COLLECTION_EVERY_S:
+            self.close()
 
-    def _collection(self):
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>'
-                         for t, names in self.frames for part, n in enumerate(names))
+    def close(self):
+        """Write the collection of all frames so far (plate.pvd)."""
+        self._written = time.perf_counter()
+        rows = "\n".join(self._rows)
         path = self.dir.parent / "plate.pvd"
         tmp = path.with_suffix(".pvd.tmp")   # replaced whole, so an interrupted run's is readable
         tmp.write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
@@ -165,6 +176,8 @@ class Recorder:
             self.vtk.write(t, x, v, u)
 
     def close(self):
+        if self.vtk:
+            self.vtk.close()
         self._pf.close()
         self._ef.close()
         if self.fields:

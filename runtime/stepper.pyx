@@ -74,7 +74,7 @@ cdef class Stepper:
     cdef const long[:, ::1] red
     cdef const double[:, ::1] xfix
     cdef const double[:, :, ::1] ta, tb, tta, ttb
-    cdef const double[::1] wa, wb, twa, twb, params, F, sbar
+    cdef const double[::1] wa, wb, twa, twb, params, F, sbar, u0
     cdef int n1t, n2t
     cdef double[:, ::1] Qt
     cdef const double[:, ::1] Me
@@ -129,6 +129,7 @@ cdef class Stepper:
         self.tta, self.twa, self.ttb, self.twb = L.get("tangent_rule", (L["ta"], L["wa"], L["tb"], L["wb"]))
         self.n1t, self.n2t = self.tta.shape[1], self.ttb.shape[1]
         self.Me, self.F, self.sbar, self.area = L["Me"], L["F"], L["sbar"], L["area"]
+        self.u0 = L["u0"]
         self.damping = L["damping"]
         self.alpha, self.a1, self.a2, self.b1, self.b2 = L["damping_coefficients"]
         self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 64)
@@ -554,6 +555,24 @@ cdef class Stepper:
         n, nw = self.n, self.nw
         return (np.array(self.S), np.array(self.W[:n * nw]).reshape(nw, n).T,
                 np.array(self.Cc[:nw * nw]).reshape(nw, nw).T)
+
+    def plate_energies(self, const double[::1] u, const double[::1] v):
+        """(kinetic, strain, external) energy of the plate at (u, v): ½ vᵀMv, Σ ∫∫ W, −Fᵀ(u − u0)."""
+        cdef Py_ssize_t e, i, j
+        cdef double kinetic = 0.0, strain = 0.0, external = 0.0, c, U
+        self._gather(&u[0], &v[0], &v[0])
+        for e in range(self.ne):
+            self.element(&self.E[e, 0], &self.ta[0, 0, 0], &self.wa[0], self.n1g, &self.tb[0, 0, 0], &self.wb[0],
+                         self.n2g, &self.params[0], 0, &U, NULL, NULL)
+            strain += U
+            for i in range(48):
+                c = 0.0
+                for j in range(48):
+                    c = c + self.Me[i, j] * self.Ve[e, j]
+                kinetic += 0.5 * self.Ve[e, i] * c
+        for i in range(self.n):
+            external -= self.F[i] * (u[i] - self.u0[i])
+        return kinetic, strain, external
 
     def damping_power(self, double[::1] u, double[::1] v):
         """Q_dᵀ v of the plate at (u, v)."""

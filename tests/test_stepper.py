@@ -141,3 +141,13 @@ def test_a_kernel_of_another_signature_is_refused():
     layout["element"] = mk.JOINT
     with pytest.raises(ValueError):
         Stepper(layout)
+
+
+@pytest.mark.parametrize("kind,variant", [("plate", "none"), ("mechanism", "fixed")])
+def test_compiled_energies_equal_the_python_sums(kind, variant):
+    system = build(kind, variant)
+    q, v, _, _ = random_state(system)
+    st = Stepper(system.step_layout())
+    ref, fast = system.energies(q, v), system.energies(q, v, st)
+    for key in ("kinetic", "strain", "external"):
+        assert fast[key] == pytest.approx(ref[key], rel=1e-12, abs=1e-12 * max(map(abs, ref.values())))
