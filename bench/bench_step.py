@@ -1,16 +1,20 @@
-"""Cost of one dynamic step of the free plate, split into its parts, from 6 × 2 to 64 × 32.
+"""Cost of one dynamic step, split into its parts, from 6 × 2 to 128 × 64.
 
-    python bench/bench_step.py                  # all meshes, both Newton variants
+    python bench/bench_step.py                  # free plate, all meshes, both Newton variants
     python bench/bench_step.py --meshes 6x2     # one mesh
-    python bench/bench_step.py --case loaded_plate --meshes 6x2,16x8   # with the weight
+    python bench/bench_step.py --case loaded_plate --meshes 6x2,16x8   # with the weight and drag
+    python bench/bench_step.py --python         # the Python reference step too (full Newton)
 
-Per step: element kernels (force + tangent, or force only), scattering into the sparse
-system, factorisation, triangular solves, and the Python that remains. The plate drops
-from flat under gravity (the paper's 0.4 × 0.2 × 0.0004 m plate, dt = 2 ms, ρ∞ = 0.8);
-with --case loaded_plate it carries the weight and the air drag of Table I.
+Per step, from the compiled step's own clocks: element kernels (force, and tangent where the
+Newton matrix is refreshed), the rest of assembly (gather, scatter, damping, joints),
+factorisation, triangular solves, and what remains (Python around the step); Newton
+iterations and factorisations per step; the Newton matrix's storage. The plate drops from
+flat under gravity (the paper's 0.4 × 0.2 × 0.0004 m plate, dt = 2 ms, ρ∞ = 0.8), so the
+steps are those of a large motion; peak memory is the process's (ru_maxrss) after the mesh.
 """
 import argparse
 import dataclasses
+import resource
 import time
 
 from threadpoolctl import threadpool_info
@@ -21,43 +25,32 @@ from ancf.dynamic import Integrator
 from ancf.solvers import single_thread_blas
 
 
-class CountingModel:
-    """Times the element kernels inside the plate's force and tangent calls."""
-
-    def __init__(self, model):
-        self.model, self.kernel = model, 0.0
-        el = model.element
-        for name in ("force", "force_tangent"):
-            inner = getattr(el, name)
-
-            def timed(*a, _inner=inner, **k):
-                t = time.perf_counter()
-                out = _inner(*a, **k)
-                self.kernel += time.perf_counter() - t
-                return out
-            setattr(el, name, timed)
-
-
-def measure(case_name, n1, n2, newton, steps):
+def measure(case_name, n1, n2, newton, steps, compiled=True):
     case = load_case(case_name)
     case = dataclasses.replace(case, mesh=Mesh(n1, n2), damping=Damping()) if case_name == "free_plate" \
         else dataclasses.replace(case, mesh=Mesh(n1, n2))
     model = system_of(case)
-    counter = CountingModel(getattr(model, "plate", model))
-    integ = Integrator(model, 2e-3, 0.8, newton=newton)
+    integ = Integrator(model, 2e-3, 0.8, newton=newton, compiled=compiled)
+    st = integ._stepper
     s = integ.initial_state()
     with single_thread_blas():
-        s = integ.advance(s, 2e-3)             # warm-up: first factorisation, caches
+        for _ in range(2):                     # warm-up: first factorisation, caches
+            s = integ.advance(s, 2e-3)
         integ.timing.__init__()
-        counter.kernel = 0.0
+        k0 = st.t_kernels if st else 0.0
+        t0 = time.perf_counter()
         for _ in range(steps):
             s = integ.advance(s, 2e-3)
+        wall = time.perf_counter() - t0
     t = integ.timing
     per = lambda x: 1e3 * x / t.steps  # noqa: E731
-    return {"mesh": f"{n1}x{n2}", "dofs": model.n + model.m, "newton": newton, "step_ms": per(t.total),
-            "kernel_ms": per(counter.kernel), "scatter_ms": per(t.assembly - counter.kernel),
+    kernels = (st.t_kernels - k0) if st else float("nan")
+    return {"mesh": f"{n1}x{n2}", "dofs": model.n + model.m, "newton": newton + ("" if compiled else " (Python)"),
+            "storage": st.storage if st else "-", "step_ms": 1e3 * wall / t.steps,
+            "kernel_ms": per(kernels), "assembly_ms": per(t.assembly - kernels) if st else per(t.assembly),
             "factor_ms": per(t.factorization), "solve_ms": per(t.solve), "python_ms": per(t.python()),
-            "iterations": t.iterations / t.steps, "factorizations": t.factorizations / t.steps}
+            "iterations": t.iterations / t.steps, "factorizations": t.factorizations / t.steps,
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
 def main():
@@ -65,19 +58,24 @@ def main():
     ap.add_argument("--meshes", default="6x2,12x4,16x8,32x16,64x32")
     ap.add_argument("--steps", type=int, default=0, help="steps per mesh (default: by size)")
     ap.add_argument("--case", default="free_plate", help="bundled case (default free_plate, undamped)")
+    ap.add_argument("--newton", default="full,modified")
+    ap.add_argument("--python", action="store_true", help="also time the Python reference step (full Newton)")
     args = ap.parse_args()
     blas = [i["internal_api"] for i in threadpool_info() if i["user_api"] == "blas"]
-    print(f"BLAS: {blas}; element kernels on OMP_NUM_THREADS (default all) cores\n")
-    print("| mesh | unknowns | Newton | step (ms) | kernels | scatter | factorisation | solve | Python | iterations/step | factorisations/step |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print(f"BLAS: {blas} (one thread in the step); element kernels on OMP_NUM_THREADS (default all) cores\n")
+    print("| mesh | unknowns | Newton | storage | step (ms) | kernels | rest of assembly | factorisation | solve | "
+          "Python | iterations/step | factorisations/step | peak RSS (MB) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for mesh in args.meshes.split(","):
         n1, n2 = map(int, mesh.split("x"))
-        steps = args.steps or max(3, int(2e4 / (n1 * n2 * 12)))
-        for newton in ("full", "modified"):
-            r = measure(args.case, n1, n2, newton, steps)
-            print(f"| {r['mesh']} | {r['dofs']} | {newton} | {r['step_ms']:.2f} | {r['kernel_ms']:.2f} | "
-                  f"{r['scatter_ms']:.2f} | {r['factor_ms']:.2f} | {r['solve_ms']:.2f} | {r['python_ms']:.2f} | "
-                  f"{r['iterations']:.1f} | {r['factorizations']:.2f} |", flush=True)
+        steps = args.steps or max(3, int(4e4 / (n1 * n2 * 12)))
+        runs = [(newton, True) for newton in args.newton.split(",")] + ([("full", False)] if args.python else [])
+        for newton, compiled in runs:
+            r = measure(args.case, n1, n2, newton, steps, compiled)
+            print(f"| {r['mesh']} | {r['dofs']} | {r['newton']} | {r['storage']} | {r['step_ms']:.2f} | "
+                  f"{r['kernel_ms']:.2f} | {r['assembly_ms']:.2f} | {r['factor_ms']:.2f} | {r['solve_ms']:.2f} | "
+                  f"{r['python_ms']:.2f} | {r['iterations']:.1f} | {r['factorizations']:.2f} | {r['rss_mb']:.0f} |",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -112,7 +112,7 @@ cdef class Stepper:
     cdef double saved_norms[2]
     cdef public double fac_bp
     cdef public bint have_factor
-    cdef readonly double t_assembly, t_factor, t_solve
+    cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
     cdef int fails, skip
     cdef public object trace            # a list to append the iterations to, for diagnosis
@@ -274,8 +274,10 @@ cdef class Stepper:
         cdef double Qd[48]
         cdef double f, power = 0.0, w
         cdef double* K
+        cdef double t0 = _now()
         self._gather(u, v, acc)
         self._elements(tangent, exact)
+        self.t_kernels += _now() - t0
         memset(&self.rQ[0], 0, self.n * sizeof(double))
         memset(&self.rM[0], 0, self.n * sizeof(double))
         memset(&self.rD[0], 0, self.n * sizeof(double))
