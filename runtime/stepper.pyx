@@ -222,38 +222,49 @@ cdef class Stepper:
             self.element(E, &self.tta[0, 0, 0], &self.twa[0], self.n1t, &self.ttb[0, 0, 0], &self.twb[0], self.n2t,
                          &self.params[0], 2, NULL, &self.Qt[e, 0], &self.Ke[e, 0, 0])
 
-    cdef double _damping(self, Py_ssize_t e, double* Qd, double* C) noexcept nogil:
-        """Q_d of element e (48) into Qd and, when C is not NULL, ∂Q_d/∂ė (48 × 48) added to C
-        times its weight C[0] (the caller's γ′ is folded in by the caller); returns nothing
-        useful (0)."""
-        cdef double vc[3]
-        cdef double u[3]
-        cdef double Mv[48]
-        cdef double speed = 0.0, c, f, dfd
-        cdef int i, j, k, l, d
-        cdef const double* ve = &self.Ve[e, 0]
-        if self.damping == D_NONE:
-            memset(Qd, 0, 48 * sizeof(double))
-            return 0.0
-        if self.damping == D_MASS or self.damping == D_QUADRATIC_MASS:
-            for i in range(48):
-                c = 0.0
-                for j in range(48):
-                    c = c + self.Me[i, j] * ve[j]
-                Mv[i] = c
-        if self.damping == D_MASS:
-            for i in range(48):
-                Qd[i] = self.alpha * Mv[i]
-            return 0.0
+    cdef double _mean_velocity(self, Py_ssize_t e, double* vc, double* un) noexcept nogil:
+        """v_C = S̄ ė / (ab) of element e into vc and its direction into un; returns |v_C|."""
+        cdef double speed = 0.0, c
+        cdef int k, d
         for d in range(3):
             c = 0.0
             for k in range(16):
-                c = c + self.sbar[k] * ve[3 * k + d]
+                c = c + self.sbar[k] * self.Ve[e, 3 * k + d]
             vc[d] = c / self.area
             speed += vc[d] * vc[d]
         speed = sqrt(speed)
         for d in range(3):
-            u[d] = vc[d] / speed if speed > 0 else 0.0
+            un[d] = vc[d] / speed if speed > 0 else 0.0
+        return speed
+
+    cdef void _mass_times(self, const double* x, double* out) noexcept nogil:
+        """out = M_e x for an element vector x (48)."""
+        cdef int i, j
+        cdef double c
+        for i in range(48):
+            c = 0.0
+            for j in range(48):
+                c = c + self.Me[i, j] * x[j]
+            out[i] = c
+
+    cdef double _damping(self, Py_ssize_t e, double* Qd) noexcept nogil:
+        """Q_d of element e (48) into Qd (DESIGN.md section 2, damping (a)–(c)); returns the
+        factor f = α1 + α2|v_C| or β1 + β2|v_C| of the quadratic models."""
+        cdef double vc[3]
+        cdef double un[3]
+        cdef double Mv[48]
+        cdef double f, speed
+        cdef int i, k, d
+        if self.damping == D_NONE:
+            memset(Qd, 0, 48 * sizeof(double))
+            return 0.0
+        if self.damping != D_QUADRATIC:
+            self._mass_times(&self.Ve[e, 0], Mv)
+        if self.damping == D_MASS:
+            for i in range(48):
+                Qd[i] = self.alpha * Mv[i]
+            return 0.0
+        speed = self._mean_velocity(e, vc, un)
         if self.damping == D_QUADRATIC:
             f = self.a1 + self.a2 * speed
             for k in range(16):
@@ -272,7 +283,8 @@ cdef class Stepper:
         cdef Py_ssize_t e, i, j, k, l
         cdef long p
         cdef double Qd[48]
-        cdef double f, power = 0.0, w
+        cdef double Ma[48]
+        cdef double f, power = 0.0
         cdef double* K
         cdef double t0 = _now()
         self._gather(u, v, acc)
@@ -284,17 +296,14 @@ cdef class Stepper:
         if tangent:
             memset(&self.S[0], 0, self.S.shape[0] * sizeof(double))
         for e in range(self.ne):
-            f = self._damping(e, Qd, NULL)
+            f = self._damping(e, Qd)
+            self._mass_times(&self.Ae[e, 0], Ma)
             for i in range(48):
                 k = self.red[e, i]
-                if k < 0:
-                    continue
-                w = 0.0
-                for j in range(48):
-                    w = w + self.Me[i, j] * self.Ae[e, j]
-                self.rQ[k] += self.Qe[e, i]
-                self.rM[k] += w
-                self.rD[k] += Qd[i]
+                if k >= 0:
+                    self.rQ[k] += self.Qe[e, i]
+                    self.rM[k] += Ma[i]
+                    self.rD[k] += Qd[i]
             if not tangent:
                 continue
             K = &self.Ke[e, 0, 0]
@@ -320,18 +329,9 @@ cdef class Stepper:
         cdef double vc[3]
         cdef double un[3]
         cdef double Mv[48]
-        cdef double speed = 0.0, c, s
+        cdef double speed, c, s
         cdef int i, j, k, l, d, dd
-        cdef const double* ve = &self.Ve[e, 0]
-        for d in range(3):
-            c = 0.0
-            for k in range(16):
-                c = c + self.sbar[k] * ve[3 * k + d]
-            vc[d] = c / self.area
-            speed += vc[d] * vc[d]
-        speed = sqrt(speed)
-        for d in range(3):
-            un[d] = vc[d] / speed if speed > 0 else 0.0
+        speed = self._mean_velocity(e, vc, un)
         if self.damping == D_QUADRATIC:
             # ∂f/∂v_C = f I + α2 |v_C| û ûᵀ, and v_C = S̄ ė / (ab).
             for k in range(16):
@@ -345,11 +345,7 @@ cdef class Stepper:
                             K[(3 * k + d) * 48 + 3 * l + dd] += s * c
         else:
             # (β1 + β2|v_C|) M + β2 (M ė) ⊗ (û S̄)/(ab)
-            for i in range(48):
-                c = 0.0
-                for j in range(48):
-                    c = c + self.Me[i, j] * ve[j]
-                Mv[i] = c
+            self._mass_times(&self.Ve[e, 0], Mv)
             for i in range(48):
                 for j in range(48):
                     K[i * 48 + j] += gp * (f * self.Me[i, j]
@@ -561,17 +557,16 @@ cdef class Stepper:
     def plate_energies(self, const double[::1] u, const double[::1] v):
         """(kinetic, strain, external) energy of the plate at (u, v): ½ vᵀMv, Σ ∫∫ W, −Fᵀ(u − u0)."""
         cdef Py_ssize_t e, i, j
-        cdef double kinetic = 0.0, strain = 0.0, external = 0.0, c, U
+        cdef double kinetic = 0.0, strain = 0.0, external = 0.0, U
+        cdef double Mv[48]
         self._gather(&u[0], &v[0], &v[0])
         for e in range(self.ne):
             self.element(&self.E[e, 0], &self.ta[0, 0, 0], &self.wa[0], self.n1g, &self.tb[0, 0, 0], &self.wb[0],
                          self.n2g, &self.params[0], 0, &U, NULL, NULL)
             strain += U
+            self._mass_times(&self.Ve[e, 0], Mv)
             for i in range(48):
-                c = 0.0
-                for j in range(48):
-                    c = c + self.Me[i, j] * self.Ve[e, j]
-                kinetic += 0.5 * self.Ve[e, i] * c
+                kinetic += 0.5 * self.Ve[e, i] * Mv[i]
         for i in range(self.n):
             external -= self.F[i] * (u[i] - self.u0[i])
         return kinetic, strain, external
@@ -584,7 +579,7 @@ cdef class Stepper:
         cdef double Qd[48]
         cdef double p = 0.0
         for e in range(self.ne):
-            self._damping(e, Qd, NULL)
+            self._damping(e, Qd)
             for i in range(48):
                 if self.red[e, i] >= 0:
                     p += Qd[i] * v[self.red[e, i]]
