@@ -1,6 +1,7 @@
 """The `ancf` command line (DESIGN.md section 5)."""
 import argparse
 import sys
+from pathlib import Path
 
 
 def _generate(args):
@@ -46,26 +47,43 @@ def _simulation(command):
         from ancf.commands import COMMANDS, SimulationError
         from ancf.guard import (Interrupted, OutputError, collect_warnings, describe, exit_code,
                                 output_folder, terminate_as_interrupt)
+        from ancf.resume import ResumeError
 
         def say(text):
             print(f"ancf {command}: {text}", file=sys.stderr)
+        resume = getattr(args, "resume", None)
+        out = args.out or "out"
         try:
-            case = load_case(args.case)
-            if getattr(args, "mesh", None):
-                case = dataclasses.replace(case, mesh=Mesh(*args.mesh))
-            for mesh in getattr(args, "meshes", None) or [(case.mesh.n1, case.mesh.n2)]:
-                budget.check(dataclasses.replace(case, mesh=Mesh(*mesh)))
-        except CaseError as err:
+            if resume is not None:      # the case is in the folder, read under its lock (ancf.resume)
+                from ancf.resume import check_folder
+                if args.out is not None and Path(args.out).resolve() != Path(resume).resolve():
+                    raise CaseError(f"--resume {resume} goes on in {resume} itself: leave out --out")
+                check_folder(resume)
+                out, case = resume, None
+            elif args.case is None:
+                raise CaseError("give a CASE (a bundled case name or a TOML file), or --resume DIR")
+            else:
+                case = load_case(args.case)
+                if getattr(args, "mesh", None):
+                    case = dataclasses.replace(case, mesh=Mesh(*args.mesh))
+                for mesh in getattr(args, "meshes", None) or [(case.mesh.n1, case.mesh.n2)]:
+                    budget.check(dataclasses.replace(case, mesh=Mesh(*mesh)))
+        except (CaseError, ResumeError) as err:
             say(err)
             return 2
         extra = {"meshes": args.meshes} if command == "convergence" else {}
-        base = {"command": command, "case": case.source, "title": case.title}
+        base = ({"command": command, "case": case.source, "title": case.title} if case is not None
+                else {"command": command, "resumed": str(out)})
         code, message = 0, None
         with collect_warnings() as caught:
             try:
-                with terminate_as_interrupt(), output_folder(args.out, base):
-                    COMMANDS[command](case, args.out, progress=not args.quiet, **extra)
-            except (OutputError, CaseError) as err:       # nothing was computed
+                with terminate_as_interrupt(), output_folder(out, base):
+                    if resume is not None:
+                        from ancf.resume import resume as go_on
+                        go_on(out, args.case, args.mesh, progress=not args.quiet)
+                    else:
+                        COMMANDS[command](case, out, progress=not args.quiet, **extra)
+            except (OutputError, CaseError, ResumeError) as err:       # nothing was computed
                 code, message = 2, str(err)
             except Interrupted as err:
                 code, message = exit_code(err.signum), str(err)
@@ -142,8 +160,12 @@ def parser():
                        ("static", "static equilibrium (load steps)"),
                        ("modes", "natural frequencies (Hz) and mode shapes")):
         s = sub.add_parser(name, help=text)
-        s.add_argument("case", help="a bundled case name (see `ancf cases`) or a TOML file")
-        s.add_argument("--out", default="out", help="output folder (default: out)")
+        s.add_argument("case", nargs="?" if name == "run" else None,
+                       help="a bundled case name (see `ancf cases`) or a TOML file")
+        s.add_argument("--out", default=None if name == "run" else "out", help="output folder (default: out)")
+        if name == "run":
+            s.add_argument("--resume", metavar="DIR", help="go on with the interrupted or failed run in DIR "
+                           "to its t_end (its case is kept in DIR; a CASE given must be the same)")
         s.add_argument("--quiet", action="store_true", help="no progress bar")
         s.add_argument("--mesh", type=mesh_option, help="override [mesh]: N1xN2, e.g. 8x2")
         s.set_defaults(func=_simulation(name))

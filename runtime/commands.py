@@ -101,31 +101,59 @@ def _modes(case, out, progress):
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
-             progress=True, title="", summary=None, fields=()):
+             progress=True, title="", summary=None, fields=(), case=None, start=None):
     """Integrate from rest at the reference state to solver.t_end; returns the summary.
 
     On failure the summary says so (status, error) and the files written so far stay.
+    case (the Case being run) makes the run resumable: DIR/case.json and checkpoints in
+    DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
     """
+    from ancf import resume
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
                        solver.tol, solver.max_iter)
-    rec = Recorder(out, model, output_points, vtk_every, fields)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     t0 = time.perf_counter()
-    state = integ.initial_state()
-    rec.record(state.t, state.u, integ.energies(state), v=state.v)
+    if start is None:
+        resume.discard(out)
+        rec = Recorder(out, model, output_points, vtk_every, fields)
+        state, done = integ.initial_state(), 0
+        rec.record(state.t, state.u, integ.energies(state), v=state.v)
+    else:
+        rec = resume.reopen(out, start, model, output_points, vtk_every, fields)
+        state, done = start.state, start.step
+        resume.restore_timing(integ.timing, start.timing)
+        t0 -= start.wall_time_s           # the wall time counts the run's earlier part too
+    # What a checkpoint holds: the last converged state, its step, and the rows and frames
+    # written up to it. A row written only because of a signal is left out, so that a resumed
+    # run's rows are an uninterrupted run's. One assignment, so that a second signal (which
+    # raises at once) finds all of it or none.
+    at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
+    keeper = resume.Checkpoints(out, case, n_steps) if case is not None else None
+
+    def checkpoint(force=False):
+        if keeper:
+            keeper.save(*at[:3], rec, integ.timing, time.perf_counter() - t0, at[3], force)
+    if start is None:
+        checkpoint(force=True)
     summary = dict(summary or {})
     bar = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=n_steps, unit="step", desc="ancf run", leave=True)
+        bar = tqdm(total=n_steps, initial=done, unit="step", desc="ancf run", leave=True)
     error = stop = None
+    n = done
     try:
         with single_thread_blas(), step_signals() as stop:
-            for n in range(1, n_steps + 1):
+            for n in range(done + 1, n_steps + 1):
                 h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt
-                state = integ.advance(state, h)
-                if n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0) or stop.signum:
-                    rec.record(state.t, state.u, integ.energies(state), n, state.v)
+                new = integ.advance(state, h)
+                scheduled = n % every == 0 or n == n_steps or (vtk_every and n % vtk_every == 0)
+                if scheduled or stop.signum:
+                    rec.record(new.t, new.u, integ.energies(new), n, new.v)
+                at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new, n) + at[2:]
+                state = new
+                if scheduled:
+                    checkpoint()
                 if bar:
                     bar.update()
                 if stop.signum:     # SIGINT / SIGTERM: the files end at this step
@@ -142,12 +170,15 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
             bar.close()
         try:
             rec.close()
+            checkpoint(force=True)    # where the run stops: the last converged state
         except OSError as err:
             error = error or f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: {describe(err)}"
+    state = at[0]
     interrupted = stop is not None and stop.signum is not None and not error
     if interrupted:
         error = (f"interrupted by {signal_name(stop.signum)} at t = {state.t:.6g} s (step "
-                 f"{n} of {n_steps}); output up to there is in {Path(out)}")
+                 f"{n} of {n_steps}); output up to there is in {Path(out)}"
+                 + (f"; `ancf run --resume {out}` goes on" if keeper else ""))
     timing = integ.timing
     summary.update(
         status="interrupted" if interrupted else "failed" if error else "ok",
@@ -183,12 +214,16 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     return summary
 
 
-def run(case, out="out", progress=True):
-    """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG."""
+def run(case, out="out", progress=True, start=None):
+    """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG,
+    and what `ancf run --resume` needs (ancf.resume). start: a checkpoint in `out` to go on from."""
     model = system_of(case)
     o = case.output
+    summary = _base_summary(case, "run")
+    if start is not None:
+        summary["resumed_from"] = start.state.t
     return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
-                    case.title or "", _base_summary(case, "run"), o.fields)
+                    case.title or "", summary, o.fields, case=case, start=start)
 
 
 def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2))):

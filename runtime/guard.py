@@ -5,6 +5,7 @@
     collect_warnings()         warnings caught, counted and kept for summary.json and the CLI
     step_signals()             SIGINT / SIGTERM noted and acted on at the next step boundary
     atomic_write(path, text)   write a temporary file, then rename: a reader never sees half
+                               (summary.json, and a run's checkpoint: ancf.resume)
 
 The lock is advisory and held on an open file, so the kernel releases it when the process
 ends however it ends; the .lock file stays (removing it would race with a second run).
@@ -131,18 +132,20 @@ def summary_written(path):
         state["summary_written"] = True
 
 
-def atomic_write(path, text):
-    """Write text to path through a temporary file in the same folder and a rename."""
+def atomic_write(path, text, sync=True):
+    """Write text (a str, or bytes) to path through a temporary file in the same folder and a
+    rename; sync=False skips the fsync (whole after a crash of the process, not of the machine)."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         umask = os.umask(0)
         os.umask(umask)
         os.fchmod(fd, 0o666 & ~umask)     # as open() would create it, not mkstemp's 0600
-        with os.fdopen(fd, "w") as fh:
+        with os.fdopen(fd, "wb" if isinstance(text, bytes) else "w") as fh:
             fh.write(text)
             fh.flush()
-            os.fsync(fh.fileno())
+            if sync:
+                os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

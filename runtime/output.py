@@ -93,6 +93,16 @@ class VTKSeries:
         self.frames.append((t, names))
         self._collection()
 
+    def restore(self, frames):
+        """Go on from the first frames of an earlier run (ancf.resume): [(t, [file names])];
+        the files of later frames are removed, the collection rewritten."""
+        self.frames = [(t, list(names)) for t, names in frames]
+        keep = {n for _, names in self.frames for n in names}
+        for path in [*self.dir.glob("plate_*.vtu"), *self.dir.glob("bodies_*.vtu")]:
+            if path.name not in keep:
+                path.unlink()
+        self._collection()
+
     def _collection(self):
         rows = "\n".join(f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>'
                          for t, names in self.frames for part, n in enumerate(names))
@@ -110,34 +120,46 @@ MAX_SAMPLES = 5000   # times drawn per curve (evenly thinned beyond, the last ke
 class Recorder:
     """Time series of the output points and the energies, written row by row."""
 
-    def __init__(self, out, model, points, vtk_every=0, fields=()):
+    def __init__(self, out, model, points, vtk_every=0, fields=(), append=False):
+        """append: go on with the files in `out` (a resumed run, ancf.resume), not new ones."""
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.model, self.points = model, [tuple(p) for p in points]
         self.P = model.point_matrix(self.points)
         self.ref = (self.P @ model.x0).reshape(-1, 3)
-        self._pf = open(self.out / "points.csv", "w", newline="")
-        self._points = csv.writer(self._pf)
-        self._points.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(self.points)) for c in "xyz"])
-        self._ef = open(self.out / "energies.csv", "w", newline="")
-        self._energies = csv.writer(self._ef)
-        self._energies.writerow(["t", "kinetic", "strain", "external", "dissipated", "total"])
+        self.times, self.positions = [], []
+        if append:      # the rows so far, for the figures
+            rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
+            self.times = rows[:, 0].tolist()
+            self.positions = list(rows[:, 1:].reshape(len(rows), len(self.points), 3))
+        self._pf, self._points = self._open("points.csv", ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
+                                                                   for c in "xyz"], append)
+        self._ef, self._energies = self._open("energies.csv", ["t", "kinetic", "strain", "external",
+                                                               "dissipated", "total"], append)
         self.vtk = VTKSeries(self.out, model) if vtk_every else None
         self.fields = tuple(fields)
         if self.fields:
             self._sampler = FieldSampler(model, self.points)
-            self._ff = open(self.out / "fields.csv", "w", newline="")
-            self._field_rows = csv.writer(self._ff)
-            self._field_rows.writerow(["t"] + [f"{c}_{i + 1}" for i in range(len(self.points))
-                                               for f in self.fields for c in columns(f)])
+            self._ff, self._field_rows = self._open("fields.csv", ["t"] + [
+                f"{c}_{i + 1}" for i in range(len(self.points)) for f in self.fields for c in columns(f)], append)
         self._bodies = bool(getattr(model, "bodies", None))
         if self._bodies:
-            self._bf = open(self.out / "bodies.csv", "w", newline="")
-            self._body_rows = csv.writer(self._bf)
-            self._body_rows.writerow(["t"] + [f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"])
+            self._bf, self._body_rows = self._open("bodies.csv", ["t"] + [
+                f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"], append)
         self.vtk_every = vtk_every
-        self.times, self.positions = [], []
         self.plot_info = None
+
+    def _open(self, name, header, append):
+        fh = open(self.out / name, "a" if append else "w", newline="")
+        writer = csv.writer(fh)
+        if not append:
+            writer.writerow(header)
+        return fh, writer
+
+    @property
+    def rows(self):
+        """Rows written to each CSV."""
+        return len(self.times)
 
     def record(self, t, u, energies, step=0, v=None):
         """One row at time t; a VTK frame too when `step` is a multiple of vtk_every.
