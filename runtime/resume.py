@@ -6,8 +6,9 @@ DIR` goes on from there.
     DIR/state.npz   a checkpoint: the integrator's State after a step, the step number, and
                     how many CSV rows and VTK frames the run had written up to that step
 
-A checkpoint is written at recorded rows, at most every CHECKPOINT_EVERY s of wall time, and
-always where the run stops (at t_end, at a signal, or at a failure: the last converged
+A checkpoint is written at recorded rows, at most every CHECKPOINT_EVERY s of wall time (less
+often if writing one costs more than MAX_SHARE of that, as for a large model), and always
+where the run stops (at t_end, at a signal, or at a failure: the last converged
 state). Resuming cuts the CSVs back to the checkpoint's rows (anything after them was
 computed past it), keeps its VTK frames, and integrates on from its state; the Newton matrix
 is rebuilt at the first step, so with newton = "modified" the path differs from an
@@ -28,7 +29,8 @@ from ancf.guard import atomic_write, describe
 
 CASE_FILE = "case.json"
 CHECKPOINT = "state.npz"
-CHECKPOINT_EVERY = 0.5     # s of wall time between checkpoints at recorded rows
+CHECKPOINT_EVERY = 0.5     # s of wall time between checkpoints at recorded rows, at least
+MAX_SHARE = 0.002          # and at most this share of the wall time spent writing them
 FORMAT = 1
 _STATE = ("u", "v", "acc", "a", "lam")
 _SCALARS = ("t", "dissipated", "damping_power", "scale")
@@ -142,19 +144,20 @@ class Checkpoint:
 
 class Checkpoints:
     """Writes DIR/state.npz as a run goes: at a recorded row when CHECKPOINT_EVERY s have
-    passed since the last one, and always when forced (the start, where the run stops)."""
+    passed since the last one (or 1/MAX_SHARE times what writing it cost), and always when
+    forced (the start, where the run stops)."""
 
     def __init__(self, out, case, n_steps):
         self.path = Path(out) / CHECKPOINT
         self.hash = case_hash(case)
         self.n_steps = n_steps
-        self.step, self.written = None, -np.inf
+        self.step, self.written, self.wait = None, -np.inf, CHECKPOINT_EVERY
         write_case(out, case)
 
     def save(self, state, step, rows, recorder, timing, wall_time_s, frames, force=False):
         import time
         now = time.perf_counter()
-        if force and step == self.step or not force and now - self.written < CHECKPOINT_EVERY:
+        if force and step == self.step or not force and now - self.written < self.wait:
             return
         arrays = {k: getattr(state, k) for k in _STATE}
         arrays.update({k: np.float64(getattr(state, k)) for k in _SCALARS})
@@ -167,6 +170,7 @@ class Checkpoints:
         # no fsync: the CSVs are not synced either, and a cut that finds them short says so
         atomic_write(self.path, buffer.getvalue(), sync=False)
         self.step, self.written = step, now
+        self.wait = max(CHECKPOINT_EVERY, (time.perf_counter() - now) / MAX_SHARE)
 
 
 def discard(out):
