@@ -128,13 +128,11 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     # run's rows are an uninterrupted run's. One assignment, so that a second signal (which
     # raises at once) finds all of it or none.
     at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
-    keeper = resume.Checkpoints(out, case, n_steps) if case is not None else None
+    keeper = None
 
     def checkpoint(force=False):
         if keeper:
             keeper.save(*at[:3], rec, integ.timing, time.perf_counter() - t0, at[3], force)
-    if start is None:
-        checkpoint(force=True)
     summary = dict(summary or {})
     bar = None
     if progress:
@@ -143,6 +141,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     error = stop = None
     n = done
     try:
+        if case is not None:
+            keeper = resume.Checkpoints(out, case, n_steps)
+            checkpoint(force=True)
         with single_thread_blas(), step_signals() as stop:
             for n in range(done + 1, n_steps + 1):
                 h = min(solver.dt, solver.t_end - state.t) if n == n_steps else solver.dt

@@ -19,6 +19,7 @@ import dataclasses
 import hashlib
 import io
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -200,9 +201,13 @@ def load(out):
                           "run the case again") from None
 
 
-def _cut(path, rows, row_t=None):
-    """Keep the header and the first `rows` rows of a CSV (the rest came after the checkpoint)."""
-    with open(path, "rb+") as fh:
+def _end_of_rows(path, rows, row_t=None):
+    """Where the header and the first `rows` rows of a CSV end (the rest came after the checkpoint)."""
+    try:
+        fh = open(path, "rb")
+    except FileNotFoundError:
+        raise ResumeError(f"{path} is missing: run the case again") from None
+    with fh:
         line = b""
         for i in range(rows + 1):
             line = fh.readline()
@@ -212,23 +217,23 @@ def _cut(path, rows, row_t=None):
         if row_t is not None and rows and line.split(b",")[0].decode() != f"{row_t:.9g}":
             raise ResumeError(f"{path}: row {rows} is not at t = {row_t:.9g} s as the checkpoint says: "
                               "the files are from another run; run the case again")
-        fh.truncate(fh.tell())
+        return fh.tell()
 
 
 def reopen(out, start, model, points, vtk_every, fields):
     """The Recorder of a resumed run: CSVs cut back to the checkpoint and appended to, its
-    VTK frames kept (later ones removed)."""
+    VTK frames kept (later ones removed). Every file is checked before any is cut."""
     from ancf.output import Recorder
     out = Path(out)
     if start.state.u.shape != (model.n,):
         raise ResumeError(f"the checkpoint in {out} has {start.state.u.size} coordinates, the case's model "
                           f"{model.n}: run the case again")
-    for name in ("points.csv", "energies.csv", "bodies.csv", "fields.csv"):
-        if (out / name).is_file() or name in ("points.csv", "energies.csv"):
-            try:
-                _cut(out / name, start.rows, start.row_t if name == "points.csv" else None)
-            except FileNotFoundError:
-                raise ResumeError(f"{out / name} is missing: run the case again") from None
+    names = ["points.csv", "energies.csv"] + ["bodies.csv"] * bool(getattr(model, "bodies", None)) \
+        + ["fields.csv"] * bool(fields)
+    ends = {name: _end_of_rows(out / name, start.rows, start.row_t if name == "points.csv" else None)
+            for name in names}
+    for name, end in ends.items():
+        os.truncate(out / name, end)
     rec = Recorder(out, model, points, vtk_every, fields, append=True)
     if rec.vtk:
         rec.vtk.restore(start.frames)

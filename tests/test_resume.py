@@ -4,6 +4,7 @@ changed cases get one line and exit code 2."""
 import csv
 import json
 import os
+import resource
 import signal
 import subprocess
 import sys
@@ -15,7 +16,7 @@ import pytest
 import ancf.dynamic
 from ancf.case import load_case, parse_case
 from ancf.cli import main
-from ancf.resume import case_hash, decode, encode
+from ancf.resume import case_hash, decode, encode, load
 from ancf.solvers import SimulationError
 
 FREE = open(load_case("free_plate").source).read()
@@ -105,6 +106,23 @@ def test_sigkill_loses_only_what_came_after_the_checkpoint(tmp_path, reference, 
     assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
     # the checkpoint is at most CHECKPOINT_EVERY = 0.5 s of wall time old (t = 0 on a fast machine)
     assert 0 <= summary(out)["resumed_from"] <= last
+    for name in OUTPUTS:
+        assert (out / name).read_text() == (reference["full"] / name).read_text(), name
+
+
+def test_a_full_disk_then_resume(tmp_path, reference, capsys):
+    """Every file of the first run stops at 20 kB (RLIMIT_FSIZE): it fails part-way, points.csv
+    ending in half a row past the last checkpoint; resumed without the limit it ends as the
+    uninterrupted run."""
+    path, out = write(tmp_path, "full.toml", FULL), tmp_path / "o"
+    done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
+                          preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000)),
+                          capture_output=True, text=True, timeout=120, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    assert done.returncode == 1 and done.stderr.strip().endswith("File too large"), done.stderr
+    assert summary(out)["status"] == "failed" and 0 < summary(out)["t"] < 1.0
+    lines = (out / "points.csv").read_text().splitlines()
+    assert len(lines[-1].split(",")) < 7 and len(lines) - 1 > load(out).rows
+    assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
     for name in OUTPUTS:
         assert (out / name).read_text() == (reference["full"] / name).read_text(), name
 
