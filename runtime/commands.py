@@ -121,7 +121,6 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         resume.discard(out)
         rec = Recorder(out, model, output_points, vtk_every, fields)
         state, done = integ.initial_state(), 0
-        rec.record(state.t, state.u, integ.energies(state), v=state.v)
     else:
         rec = resume.reopen(out, start, model, output_points, vtk_every, fields)
         state, done = start.state, start.step
@@ -131,8 +130,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     # written up to it. A row written only because of a signal is left out, so that a resumed
     # run's rows are an uninterrupted run's. One assignment, so that a second signal (which
     # raises at once) finds all of it or none.
-    at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
-    keeper = None
+    keeper, at = None, (state, done, 0, 0)
 
     def checkpoint(force=False):
         if keeper:
@@ -147,6 +145,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     error = stop = None
     n = done
     try:
+        if start is None:       # the first row, here so that a write error is reported like any other
+            rec.record(state.t, state.u, integ.energies(state), v=state.v)
+        at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
         if case is not None:
             keeper = resume.Checkpoints(out, case, n_steps)
             checkpoint(force=True)

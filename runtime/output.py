@@ -93,14 +93,12 @@ class VTKSeries:
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
         name = f"plate_{len(self.frames):05d}.vtu"
-        # Uncompressed: zlib took longer than the step itself on small meshes.
-        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(
-            self.dir / name, compression=None)
+        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / name)
         names = [name]
         frames = body_frames(self.model, q) if q is not None else []
         if frames:
             names.append(f"bodies_{len(self.frames):05d}.vtu")
-            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1], compression=None)
+            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1])
         self.frames.append((t, names))
         self._rows += _collection_rows(t, names)
         # The collection is rewritten whole, so at most twice a second (and on close).
