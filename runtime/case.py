@@ -27,7 +27,7 @@ __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
     "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output",
     "EDGES", "BOUNDARY_TYPES", "JOINTS", "ORIENTATIONS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
-    "DEFAULT_GRAVITY", "load_case", "parse_case", "bundled_cases",
+    "DEFAULT_GRAVITY", "load_case", "parse_case", "read_case_data", "bundled_cases",
 ]
 
 Vec2 = tuple[float, float]
@@ -759,18 +759,25 @@ def _first_comment(text: str) -> Optional[str]:
     return None
 
 
-def _read(text: str, source: str) -> Case:
+def _read(text: str, source: str) -> tuple[dict, str, Optional[str]]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise CaseError(f"{source}: not valid TOML: {err}") from None
     except RecursionError:
         raise CaseError(f"{source}: not valid TOML here: {_TOO_DEEP}") from None
-    return parse_case(data, source, title=_first_comment(text))
+    return data, source, _first_comment(text)
 
 
 def load_case(source: Union[str, os.PathLike]) -> Case:
     """Read and validate a case: a path to a TOML file or the name of a bundled case."""
+    data, where, title = read_case_data(source)
+    return parse_case(data, where, title=title)
+
+
+def read_case_data(source: Union[str, os.PathLike]) -> tuple[dict, str, Optional[str]]:
+    """(data, source, title) of a case file or bundled case before validation: the TOML
+    dict that `parse_case(data, source, title=title)` takes (ancf sweep edits keys in it)."""
     path = Path(source)
     if path.is_file():
         try:

@@ -135,6 +135,45 @@ def _animate(args):
     return 0
 
 
+def _study(command, work):
+    """A study command (sweep, fit, paper): bad input exits 2 before any run, Ctrl-C / SIGTERM
+    130 / 143; work(args) returns the exit code."""
+    def run(args):
+        from ancf.case import CaseError
+        from ancf.guard import OutputError, exit_code, output_folder, terminate_as_interrupt
+        try:
+            with terminate_as_interrupt(), output_folder(args.out, {"command": command}):
+                return work(args)
+        except (CaseError, OutputError) as err:
+            print(f"ancf {command}: {err}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt as err:
+            signum = getattr(err, "signum", 2)
+            print(f"ancf {command}: interrupted; run the same command again to go on", file=sys.stderr)
+            return exit_code(signum)
+    return run
+
+
+def _sweep(args):
+    from ancf.study import parse_set
+    from ancf.sweep import sweep
+    sets = [parse_set(text) for text in args.set]
+    along = args.plot.split(",") if args.plot else None
+    s = sweep(args.case, sets, args.sample, args.n, args.seed, args.out, args.scheduler, args.workers,
+              progress=not args.quiet, along=along)
+    print(f"{s['n']} points: {s['ok']} ok, {s['failed']} failed ({s['reused']} reused from an earlier run); "
+          f"{args.out}/sweep.csv")
+    for i, error in s["errors"].items():
+        print(f"ancf sweep: point {i} failed: {error}", file=sys.stderr)
+    return 1 if s["failed"] else 0
+
+
+def _cluster_options(s):
+    s.add_argument("--scheduler", help="an existing Dask cluster, tcp://HOST:PORT (default: "
+                   "$DASK_SCHEDULER_ADDRESS, else a local cluster of one process per core)")
+    s.add_argument("--workers", type=int, help="worker processes of the local cluster (default: the cores)")
+
+
 def parser():
     p = argparse.ArgumentParser(prog="ancf", description="ANCF thin-plate simulation")
     sub = p.add_subparsers(dest="command", required=True)
@@ -184,6 +223,20 @@ def parser():
     a.set_defaults(func=_animate)
     c = sub.add_parser("cases", help="list the bundled cases")
     c.set_defaults(func=_cases)
+    w = sub.add_parser("sweep", help="a case over a grid or sample of key values, runs as Dask tasks")
+    w.add_argument("case", help="a bundled case name or a TOML file")
+    w.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
+                   help="a key path (material.E, damping.alpha1, body[0].mass, mesh.n1, solver.dt) and "
+                        "its values; LO,HI with --sample random|lhs; repeat for more keys")
+    w.add_argument("--sample", default="grid", choices=("grid", "random", "lhs"),
+                   help="grid: every combination (default); random / lhs: --n points in the ranges")
+    w.add_argument("--n", type=int, help="points of a random or Latin-hypercube sample")
+    w.add_argument("--seed", type=int, default=0, help="of the random / lhs sample (default 0)")
+    w.add_argument("--out", default="out", help="output folder (default: out)")
+    w.add_argument("--plot", metavar="KEY[,KEY2]", help="the keys sweep.png draws against (default: the first two)")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    _cluster_options(w)
+    w.set_defaults(func=_study("sweep", _sweep))
     return p
 
 
