@@ -135,15 +135,17 @@ def _animate(args):
     return 0
 
 
-def _study(command, work):
-    """A study command (sweep, fit, paper): bad input exits 2 before any run, Ctrl-C / SIGTERM
-    130 / 143; work(args) returns the exit code."""
+def _study(command, prepare, work):
+    """A study command (sweep, fit, paper): prepare(args) validates everything before the
+    output folder is touched (bad input: exit 2), work(args, prepared) returns the exit code;
+    Ctrl-C / SIGTERM exit 130 / 143."""
     def run(args):
         from ancf.case import CaseError
         from ancf.guard import OutputError, exit_code, output_folder, terminate_as_interrupt
         try:
+            prepared = prepare(args)
             with terminate_as_interrupt(), output_folder(args.out, {"command": command}):
-                return work(args)
+                return work(args, prepared)
         except (CaseError, OutputError) as err:
             print(f"ancf {command}: {err}", file=sys.stderr)
             return 2
@@ -154,18 +156,55 @@ def _study(command, work):
     return run
 
 
-def _sweep(args):
+def _sweep_points(args):
     from ancf.study import parse_set
-    from ancf.sweep import sweep
+    from ancf.sweep import prepare
     sets = [parse_set(text) for text in args.set]
+    return sets, prepare(args.case, sets, args.sample, args.n, args.seed)
+
+
+def _sweep(args, prepared):
+    from ancf.sweep import sweep
+    sets, points = prepared
     along = args.plot.split(",") if args.plot else None
     s = sweep(args.case, sets, args.sample, args.n, args.seed, args.out, args.scheduler, args.workers,
-              progress=not args.quiet, along=along)
+              progress=not args.quiet, along=along, prepared=points)
     print(f"{s['n']} points: {s['ok']} ok, {s['failed']} failed ({s['reused']} reused from an earlier run); "
           f"{args.out}/sweep.csv")
     for i, error in s["errors"].items():
         print(f"ancf sweep: point {i} failed: {error}", file=sys.stderr)
     return 1 if s["failed"] else 0
+
+
+def _window(text):
+    try:
+        t0, t1 = (float(v) for v in text.split(","))
+        if t0 < t1:
+            return t0, t1
+    except ValueError:
+        pass
+    raise argparse.ArgumentTypeError(f"{text!r}: expected T0,T1 with T0 < T1 (s)")
+
+
+def _fit_problem(args):
+    from ancf.fit import Problem, read_measured
+    t, y = read_measured(args.data, args.t, args.column, args.window)
+    return Problem(args.case, [p.strip() for p in args.params.split(",")], t, y, args.sim_column or args.column,
+                   args.out)
+
+
+def _fit(args, problem):
+    from ancf.fit import FitError, fit
+    try:
+        r = fit(args.case, args.data, args.t, problem.column, problem.params, args.out, args.window,
+                args.scheduler, args.workers, progress=not args.quiet, problem=problem)
+    except FitError as err:
+        print(f"ancf fit: {err}", file=sys.stderr)
+        return 1
+    for k, v in r["params"].items():
+        print(f"{k} = {v:.6g} ± {r['stderr'][k]:.2g}")
+    print(f"rms {r['rms']:.4g} after {r['n_simulations']} simulations ({r['message']}); {args.out}/fit.json")
+    return 0
 
 
 def _cluster_options(s):
@@ -236,7 +275,19 @@ def parser():
     w.add_argument("--plot", metavar="KEY[,KEY2]", help="the keys sweep.png draws against (default: the first two)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     _cluster_options(w)
-    w.set_defaults(func=_study("sweep", _sweep))
+    w.set_defaults(func=_study("sweep", _sweep_points, _sweep))
+    f = sub.add_parser("fit", help="case parameters fitted to a measured history, each residual a simulation")
+    f.add_argument("case", help="a bundled case name or a TOML file; its values are the start")
+    f.add_argument("--data", required=True, help="the measured CSV (with a header)")
+    f.add_argument("--t", default="t", help="its time column (default t)")
+    f.add_argument("--column", required=True, help="its measured column, e.g. z1")
+    f.add_argument("--sim-column", help="the points.csv column it is compared with (default: --column)")
+    f.add_argument("--params", required=True, help="comma-separated key paths, e.g. damping.alpha1,damping.alpha2")
+    f.add_argument("--window", type=_window, help="T0,T1: fit only these times (s)")
+    f.add_argument("--out", default="out", help="output folder (default: out)")
+    f.add_argument("--quiet", action="store_true", help="no progress lines")
+    _cluster_options(f)
+    f.set_defaults(func=_study("fit", _fit_problem, _fit))
     return p
 
 
