@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ancf.case import CaseError, read_case_data
-from ancf.study import Engine, case_hash, variant
+from ancf.study import Engine, case_hash, load_result, variant
 
 SAMPLES = ("grid", "random", "lhs")
 
@@ -153,6 +153,7 @@ def sweep(source, sets, sample="grid", n=None, seed=0, out="out", scheduler=None
             if k not in keys:
                 raise CaseError(f"--plot {k}: not a swept key ({', '.join(keys)})")
     out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     folders = [f"runs/{case_hash(c)}" for c in cases]
     results = [None] * len(points)
     t0 = time.perf_counter()
@@ -164,9 +165,16 @@ def sweep(source, sets, sample="grid", n=None, seed=0, out="out", scheduler=None
     summary = {"command": "sweep", "case": str(source), "keys": keys, "sample": sample, "n": len(points),
                "seed": seed if sample != "grid" else None}
     write_table(out / "sweep.csv", keys, points, results, folders)
-    with Engine(scheduler, workers) as engine:
-        summary["scheduler"] = engine.address or "local"
-        engine.run([(c, out / f) for c, f in zip(cases, folders)], progress, "ancf sweep", arrived)
+    try:
+        with Engine(scheduler, workers) as engine:
+            summary["scheduler"] = engine.address or "local"
+            engine.run([(c, out / f) for c, f in zip(cases, folders)], progress, "ancf sweep", arrived)
+    except KeyboardInterrupt:
+        # The workers have stopped: the table takes the points they finished meanwhile too.
+        for i, (case, folder) in enumerate(zip(cases, folders)):
+            results[i] = results[i] or load_result(out / folder, case)
+        write_table(out / "sweep.csv", keys, points, results, folders)
+        raise
     failed = sum(r["status"] != "ok" for r in results)
     summary.update(status="ok" if not failed else "failed", ok=len(points) - failed, failed=failed,
                    reused=sum(bool(r.get("reused")) for r in results),
