@@ -58,7 +58,8 @@ def _simulation(command):
         except CaseError as err:
             say(err)
             return 2
-        extra = {"meshes": args.meshes} if command == "convergence" else {}
+        extra = ({"meshes": args.meshes, "scheduler": args.scheduler, "workers": args.workers}
+                 if command == "convergence" else {})
         base = {"command": command, "case": case.source, "title": case.title}
         code, message = 0, None
         with collect_warnings() as caught:
@@ -207,6 +208,18 @@ def _fit(args, problem):
     return 0
 
 
+def _paper(args, prepared):
+    from ancf.paper import paper
+    from ancf.solvers import SimulationError
+    try:
+        n = paper(args.out, args.scheduler, args.workers, short=args.short, progress=not args.quiet)
+    except SimulationError as err:
+        print(f"ancf paper: {err}", file=sys.stderr)
+        return 1
+    print(f"{args.out}/report.md ({n['wall_time_s']:.0f} s)")
+    return 0
+
+
 def _cluster_options(s):
     s.add_argument("--scheduler", help="an existing Dask cluster, tcp://HOST:PORT (default: "
                    "$DASK_SCHEDULER_ADDRESS, else a local cluster of one process per core)")
@@ -231,6 +244,7 @@ def parser():
                    default=[(2, 2), (4, 2), (6, 2), (8, 2)], help="comma-separated, default 2x2,4x2,6x2,8x2")
     s.add_argument("--out", default="out", help="output folder (default: out)")
     s.add_argument("--quiet", action="store_true", help="no progress bars")
+    _cluster_options(s)
     s.set_defaults(func=_simulation("convergence"))
     f = sub.add_parser("fit-damping", help="β1, β2 (and the plate's α1, α2) from a decaying oscillation")
     f.add_argument("csv", help="a CSV with a t column, e.g. a run's points.csv or measured data")
@@ -288,6 +302,12 @@ def parser():
     f.add_argument("--quiet", action="store_true", help="no progress lines")
     _cluster_options(f)
     f.set_defaults(func=_study("fit", _fit_problem, _fit))
+    r = sub.add_parser("paper", help="the paper's study: convergence, free and loaded plate, E and damping; report.md")
+    r.add_argument("--out", default="out/paper", help="output folder (default: out/paper)")
+    r.add_argument("--short", action="store_true", help="shortened spans (CI): the loaded plate over 0.6 s (its first swing)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    _cluster_options(r)
+    r.set_defaults(func=_study("paper", lambda args: None, _paper))
     return p
 
 

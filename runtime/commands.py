@@ -191,20 +191,27 @@ def run(case, out="out", progress=True):
                     case.title or "", _base_summary(case, "run"), o.fields)
 
 
-def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2))):
-    """The case on each mesh (DIR/N1xN2/), compared in DIR/summary.json and DIR/convergence.png."""
+def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2)), scheduler=None,
+                workers=None):
+    """The case on each mesh (DIR/N1xN2/), compared in DIR/summary.json and DIR/convergence.png.
+    The runs are tasks on the study engine (ancf.study: a local cluster, or `scheduler`)."""
     import csv
     import dataclasses
+    import json
 
     from ancf.case import Mesh
+    from ancf.study import Engine
     out = Path(out)
-    results, series = [], []
+    names = [f"{n1}x{n2}" for n1, n2 in meshes]
     t0 = time.perf_counter()
-    for n1, n2 in meshes:
-        name = f"{n1}x{n2}"
-        if progress:
-            print(f"mesh {name}")
-        s = run(dataclasses.replace(case, mesh=Mesh(n1, n2)), out / name, progress)
+    jobs = [(dataclasses.replace(case, mesh=Mesh(n1, n2)), out / name) for (n1, n2), name in zip(meshes, names)]
+    with Engine(scheduler, workers) as engine:
+        runs = engine.run(jobs, progress, "ancf convergence")
+    results, series = [], []
+    for name, r in zip(names, runs):
+        if r["status"] != "ok":
+            raise SimulationError(f"mesh {name}: {r['error']}")
+        s = json.loads((out / name / "summary.json").read_text())
         results.append({"mesh": name, "points": s["points"], "bodies": s["bodies"],
                         "steps": s["steps"], "wall_time_s": s["wall_time_s"]})
         rows = list(csv.reader(open(out / name / "points.csv")))[1:]
