@@ -263,10 +263,14 @@ class Engine:
             except (OSError, TimeoutError, ValueError) as err:
                 raise CaseError(f"cannot reach the Dask scheduler at {self.address}: {err}") from None
         else:
+            import dask
             n = self.workers or os.cpu_count() or 1
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, env=SINGLE_THREAD,
-                                        silence_logs=logging.ERROR)
+            # Dask's default MALLOC_TRIM_THRESHOLD_ (64 KiB) fixes glibc's mmap threshold too,
+            # so every Newton matrix of a few hundred KB is mmapped afresh: runs ~25 % slower.
+            with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, env=SINGLE_THREAD,
+                                            silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
         return self
 
