@@ -160,7 +160,11 @@ def _study(command, prepare, work):
 def _sweep_points(args):
     from ancf.study import parse_set
     from ancf.sweep import prepare
+    from ancf.case import CaseError
     sets = [parse_set(text) for text in args.set]
+    for key in (args.plot.split(",") if args.plot else []):
+        if key not in [k for k, _ in sets]:
+            raise CaseError(f"--plot {key}: not a swept key ({', '.join(k for k, _ in sets)})")
     return sets, prepare(args.case, sets, args.sample, args.n, args.seed)
 
 

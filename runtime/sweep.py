@@ -148,10 +148,6 @@ def sweep(source, sets, sample="grid", n=None, seed=0, out="out", scheduler=None
     from ancf.output import write_summary
     points, cases = prepared or prepare(source, sets, sample, n, seed)
     keys = [k for k, _ in sets]
-    if along:
-        for k in along:
-            if k not in keys:
-                raise CaseError(f"--plot {k}: not a swept key ({', '.join(keys)})")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     folders = [f"runs/{case_hash(c)}" for c in cases]
