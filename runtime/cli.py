@@ -71,7 +71,8 @@ def _simulation(command):
         except (CaseError, ResumeError) as err:
             say(err)
             return 2
-        extra = {"meshes": args.meshes} if command == "convergence" else {}
+        extra = ({"meshes": args.meshes, "scheduler": args.scheduler, "workers": args.workers}
+                 if command == "convergence" else {})
         base = ({"command": command, "case": case.source, "title": case.title} if case is not None
                 else {"command": command, "resumed": str(out)})
         code, message = 0, None
@@ -153,6 +154,100 @@ def _animate(args):
     return 0
 
 
+def _study(command, prepare, work):
+    """A study command (sweep, fit, paper): prepare(args) validates everything before the
+    output folder is touched (bad input: exit 2), work(args, prepared) returns the exit code;
+    Ctrl-C / SIGTERM exit 130 / 143."""
+    def run(args):
+        from ancf.case import CaseError
+        from ancf.guard import OutputError, exit_code, output_folder, terminate_as_interrupt
+        try:
+            prepared = prepare(args)
+            with terminate_as_interrupt(), output_folder(args.out, {"command": command}):
+                return work(args, prepared)
+        except (CaseError, OutputError) as err:
+            print(f"ancf {command}: {err}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt as err:
+            signum = getattr(err, "signum", 2)
+            print(f"ancf {command}: interrupted; run the same command again to go on", file=sys.stderr)
+            return exit_code(signum)
+    return run
+
+
+def _sweep_points(args):
+    from ancf.study import parse_set
+    from ancf.sweep import prepare
+    from ancf.case import CaseError
+    sets = [parse_set(text) for text in args.set]
+    for key in (args.plot.split(",") if args.plot else []):
+        if key not in [k for k, _ in sets]:
+            raise CaseError(f"--plot {key}: not a swept key ({', '.join(k for k, _ in sets)})")
+    return sets, prepare(args.case, sets, args.sample, args.n, args.seed)
+
+
+def _sweep(args, prepared):
+    from ancf.sweep import sweep
+    sets, points = prepared
+    along = args.plot.split(",") if args.plot else None
+    s = sweep(args.case, sets, args.sample, args.n, args.seed, args.out, args.scheduler, args.workers,
+              progress=not args.quiet, along=along, prepared=points)
+    print(f"{s['n']} points: {s['ok']} ok, {s['failed']} failed ({s['reused']} reused from an earlier run); "
+          f"{args.out}/sweep.csv")
+    for i, error in s["errors"].items():
+        print(f"ancf sweep: point {i} failed: {error}", file=sys.stderr)
+    return 1 if s["failed"] else 0
+
+
+def _window(text):
+    try:
+        t0, t1 = (float(v) for v in text.split(","))
+        if t0 < t1:
+            return t0, t1
+    except ValueError:
+        pass
+    raise argparse.ArgumentTypeError(f"{text!r}: expected T0,T1 with T0 < T1 (s)")
+
+
+def _fit_problem(args):
+    from ancf.fit import Problem, read_measured
+    t, y = read_measured(args.data, args.t, args.column, args.window)
+    return Problem(args.case, [p.strip() for p in args.params.split(",")], t, y, args.sim_column or args.column,
+                   args.out)
+
+
+def _fit(args, problem):
+    from ancf.fit import FitError, fit
+    try:
+        r = fit(args.case, args.data, args.t, problem.column, problem.params, args.out, args.window,
+                args.scheduler, args.workers, progress=not args.quiet, problem=problem)
+    except FitError as err:
+        print(f"ancf fit: {err}", file=sys.stderr)
+        return 1
+    for k, v in r["params"].items():
+        print(f"{k} = {v:.6g} ± {r['stderr'][k]:.2g}")
+    print(f"rms {r['rms']:.4g} after {r['n_simulations']} simulations ({r['message']}); {args.out}/fit.json")
+    return 0
+
+
+def _paper(args, prepared):
+    from ancf.paper import paper
+    from ancf.solvers import SimulationError
+    try:
+        n = paper(args.out, args.scheduler, args.workers, short=args.short, progress=not args.quiet)
+    except SimulationError as err:
+        print(f"ancf paper: {err}", file=sys.stderr)
+        return 1
+    print(f"{args.out}/report.md ({n['wall_time_s']:.0f} s)")
+    return 0
+
+
+def _cluster_options(s):
+    s.add_argument("--scheduler", help="an existing Dask cluster, tcp://HOST:PORT (default: "
+                   "$DASK_SCHEDULER_ADDRESS, else a local cluster of one process per core)")
+    s.add_argument("--workers", type=int, help="worker processes of the local cluster (default: the cores)")
+
+
 def parser():
     p = argparse.ArgumentParser(prog="ancf", description="ANCF thin-plate simulation")
     sub = p.add_subparsers(dest="command", required=True)
@@ -175,6 +270,7 @@ def parser():
                    default=[(2, 2), (4, 2), (6, 2), (8, 2)], help="comma-separated, default 2x2,4x2,6x2,8x2")
     s.add_argument("--out", default="out", help="output folder (default: out)")
     s.add_argument("--quiet", action="store_true", help="no progress bars")
+    _cluster_options(s)
     s.set_defaults(func=_simulation("convergence"))
     f = sub.add_parser("fit-damping", help="β1, β2 (and the plate's α1, α2) from a decaying oscillation")
     f.add_argument("csv", help="a CSV with a t column, e.g. a run's points.csv or measured data")
@@ -206,6 +302,38 @@ def parser():
     a.set_defaults(func=_animate)
     c = sub.add_parser("cases", help="list the bundled cases")
     c.set_defaults(func=_cases)
+    w = sub.add_parser("sweep", help="a case over a grid or sample of key values, runs as Dask tasks")
+    w.add_argument("case", help="a bundled case name or a TOML file")
+    w.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
+                   help="a key path (material.E, damping.alpha1, body[0].mass, mesh.n1, solver.dt) and "
+                        "its values; LO,HI with --sample random|lhs; repeat for more keys")
+    w.add_argument("--sample", default="grid", choices=("grid", "random", "lhs"),
+                   help="grid: every combination (default); random / lhs: --n points in the ranges")
+    w.add_argument("--n", type=int, help="points of a random or Latin-hypercube sample")
+    w.add_argument("--seed", type=int, default=0, help="of the random / lhs sample (default 0)")
+    w.add_argument("--out", default="out", help="output folder (default: out)")
+    w.add_argument("--plot", metavar="KEY[,KEY2]", help="the keys sweep.png draws against (default: the first two)")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    _cluster_options(w)
+    w.set_defaults(func=_study("sweep", _sweep_points, _sweep))
+    f = sub.add_parser("fit", help="case parameters fitted to a measured history, each residual a simulation")
+    f.add_argument("case", help="a bundled case name or a TOML file; its values are the start")
+    f.add_argument("--data", required=True, help="the measured CSV (with a header)")
+    f.add_argument("--t", default="t", help="its time column (default t)")
+    f.add_argument("--column", required=True, help="its measured column, e.g. z1")
+    f.add_argument("--sim-column", help="the points.csv column it is compared with (default: --column)")
+    f.add_argument("--params", required=True, help="comma-separated key paths, e.g. damping.alpha1,damping.alpha2")
+    f.add_argument("--window", type=_window, help="T0,T1: fit only these times (s)")
+    f.add_argument("--out", default="out", help="output folder (default: out)")
+    f.add_argument("--quiet", action="store_true", help="no progress lines")
+    _cluster_options(f)
+    f.set_defaults(func=_study("fit", _fit_problem, _fit))
+    r = sub.add_parser("paper", help="the paper's study: convergence, free and loaded plate, E and damping; report.md")
+    r.add_argument("--out", default="out/paper", help="output folder (default: out/paper)")
+    r.add_argument("--short", action="store_true", help="shortened spans (CI): the loaded plate over 0.6 s (its first swing)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    _cluster_options(r)
+    r.set_defaults(func=_study("paper", lambda args: None, _paper))
     return p
 
 
