@@ -6,6 +6,8 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
+from ancf import sparse_cholesky
+
 
 class SimulationError(RuntimeError):
     """A solver that could not go on: the message says where, why and what to try."""
@@ -19,7 +21,10 @@ def single_thread_blas():
 
 
 DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is fastest
-BAND_FLOPS_LIMIT = 1e10  # banded Cholesky while n·(bandwidth+1)² stays below this
+# Banded Cholesky while n·(bandwidth+1)² stays below this, sparse Cholesky (CHOLMOD) above:
+# the plate's 64 × 32 mesh (4.5e9) factorises faster banded, 128 × 64 (6.4e10) 3.7× faster
+# sparse (bench/README.md, "Sparse direct solvers").
+BAND_FLOPS_LIMIT = 1e10
 
 
 class DirectSolver:
@@ -27,8 +32,10 @@ class DirectSolver:
 
     Small systems: dense Cholesky (symmetric) or LU. Larger symmetric ones: banded Cholesky (natural or reverse
     Cuthill–McKee order, whichever band is narrower, worked out once per pattern) when the
-    band is narrow; SciPy's SuperLU otherwise, and whenever Cholesky finds the matrix not
-    positive definite. Larger unsymmetric ones (constraints, quadratic-mass damping): SuperLU.
+    band is narrow; CHOLMOD's supernodal Cholesky (ancf.sparse_cholesky, its ordering and
+    analysis once per pattern) when it is wide; SciPy's SuperLU whenever Cholesky finds the
+    matrix not positive definite. Larger unsymmetric or indefinite ones (constraints,
+    quadratic-mass damping): SuperLU.
     """
 
     def __init__(self, symmetric=True):
@@ -52,6 +59,17 @@ class DirectSolver:
         self._pattern = (A.indptr.copy(), A.indices.copy())
         self._band = (bw, perm, bw + pi[upper] - pj[upper], pj[upper], np.flatnonzero(upper))
         self._banded = n * (bw + 1) ** 2 < BAND_FLOPS_LIMIT
+        self._sparse = None
+        if not self._banded and sparse_cholesky.available():
+            self._sparse = sparse_cholesky.SparseCholesky(A)
+
+    @property
+    def method(self):
+        """The factorisation the last large symmetric pattern gets: 'banded', 'sparse
+        Cholesky' or 'SuperLU' (None before the first one)."""
+        if self._pattern is None:
+            return None
+        return "banded" if self._banded else "sparse Cholesky" if self._sparse else "SuperLU"
 
     def factorize(self, A):
         """A solve function for A (sparse, or a dense ndarray of a small system)."""
@@ -87,6 +105,11 @@ class DirectSolver:
                         x[perm] = sla.cho_solve_banded((cb, False), b[perm], check_finite=False)
                         return x
                     return solve
+            elif self._sparse is not None:
+                try:
+                    return self._sparse.factorize(A)
+                except ArithmeticError:      # not positive definite: SuperLU below
+                    pass
         return spla.splu(A.tocsc()).solve
 
 
