@@ -65,6 +65,7 @@ def main():
     ap.add_argument("--meshes", default="6x2,12x4,16x8,32x16,64x32")
     ap.add_argument("--steps", type=int, default=0, help="steps per mesh (default: by size)")
     ap.add_argument("--case", default="free_plate", help="bundled case (default free_plate, undamped)")
+    ap.add_argument("--newton", default="full,modified", help="Newton variants to time (default both)")
     args = ap.parse_args()
     blas = [i["internal_api"] for i in threadpool_info() if i["user_api"] == "blas"]
     print(f"BLAS: {blas}; element kernels on OMP_NUM_THREADS (default all) cores\n")
@@ -73,7 +74,7 @@ def main():
     for mesh in args.meshes.split(","):
         n1, n2 = map(int, mesh.split("x"))
         steps = args.steps or max(3, int(2e4 / (n1 * n2 * 12)))
-        for newton in ("full", "modified"):
+        for newton in args.newton.split(","):
             r = measure(args.case, n1, n2, newton, steps)
             print(f"| {r['mesh']} | {r['dofs']} | {newton} | {r['step_ms']:.2f} | {r['kernel_ms']:.2f} | "
                   f"{r['scatter_ms']:.2f} | {r['factor_ms']:.2f} | {r['solve_ms']:.2f} | {r['python_ms']:.2f} | "

@@ -60,7 +60,7 @@ def test_solves_the_plate_newton_matrix_as_superlu_does(plate_32x16, monkeypatch
 
 
 def test_large_wide_band_system_is_selected_without_help():
-    A = laplacian(330)          # 108,900 unknowns, n·(band+1)² = 1.2e10 > BAND_FLOPS_LIMIT
+    A = laplacian(270)          # 72,900 unknowns, n·(band+1)² = 5.4e9 > BAND_FLOPS_LIMIT
     solver = DirectSolver(symmetric=True)
     b = np.ones(A.shape[0])
     x = solver.factorize(A)(b)
