@@ -271,7 +271,7 @@ def main():
         for name in names:
             r = in_subprocess(name, kind, mesh, args.timeout)
             if "error" in r:
-                print(f"| {label} | {A.shape[0]} | {A.nnz} | {name} | – | – | – | {r['error']} | – | – |", flush=True)
+                print(f"| {label} | {A.shape[0]} | {A.nnz:,} | {name} | – | – | – | {r['error']} | – | – |", flush=True)
                 continue
             fill = f"{r['fill']:,}" if r["fill"] else "–"
             print(f"| {label} | {r['n']} | {r['nnz']:,} | {name} | {r['first_s']:.3f} | {r['refactor_s']:.3f} | "

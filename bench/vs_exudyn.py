@@ -108,7 +108,7 @@ def build_cable(mbs, eii, n_el, tip_mass):
     _clamp(mbs, eii, nodes[0], 6)
     if tip_mass:   # a point mass on its own node, joined to the tip by a spherical joint
         mass_node = mbs.AddNode(eii.NodePoint(referenceCoordinates=[LENGTH, 0, 0]))
-        body = mbs.AddObject(eii.ObjectMassPoint(physicsMass=tip_mass, nodeNumber=mass_node))
+        body = mbs.AddObject(eii.ObjectMassPoint(mass=tip_mass, nodeNumber=mass_node))
         _gravity(mbs, eii, body)
         markers = [mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=n)) for n in (nodes[-1], mass_node)]
         mbs.AddObject(eii.ObjectJointSpherical(markerNumbers=markers))
