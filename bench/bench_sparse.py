@@ -68,15 +68,11 @@ def cached_matrix(kind, mesh):
 
 def banded(A):
     """DirectSolver's banded Cholesky, whatever the band (the runtime stops at BAND_FLOPS_LIMIT)."""
-    from ancf.solvers import DirectSolver
-    s = DirectSolver(symmetric=True)
+    import ancf.solvers
+    ancf.solvers.BAND_FLOPS_LIMIT = np.inf       # this subprocess only
+    s = ancf.solvers.DirectSolver(symmetric=True)
     s._analyse(A)
-    bw = s._band[0]
-    if not s._banded:        # the limit the runtime uses; measured here all the same
-        import ancf.solvers
-        ancf.solvers.BAND_FLOPS_LIMIT = np.inf
-        s._banded = True
-    return s.factorize, A.shape[0] * (bw + 1)
+    return s.factorize, A.shape[0] * (s._band[0] + 1)
 
 
 def superlu(permc, symmetric_mode):
@@ -132,6 +128,8 @@ def pardiso(mtype):
 
 
 def _pardiso(A, mtype):
+    # pypardiso's own factorize() redoes the analysis every time: its phases are called
+    # directly here, 12 (analysis and numbers) first, then 22 (numbers only) and 33 (solve).
     import pypardiso
     p = pypardiso.PyPardisoSolver(mtype=mtype)
     fill = {}
@@ -160,8 +158,7 @@ def qdldl_(A):
             state["s"] = qdldl.Solver(C, upper=True)
         else:
             state["s"].update(C, upper=True)
-        L = state["s"].factors()[0]
-        fill["nnz"] = L.nnz + A.shape[0]
+        fill["nnz"] = lambda: state["s"].factors()[0].nnz + A.shape[0]    # after the timings
         return state["s"].solve
     return fact, fill
 

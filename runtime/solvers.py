@@ -23,7 +23,7 @@ def single_thread_blas():
 DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is fastest
 # Banded Cholesky while n·(bandwidth+1)² stays below this, sparse Cholesky (CHOLMOD) above:
 # on the plate's Newton matrices the two tie at 64 × 32 (4.5e9); CHOLMOD refactorises
-# 1.7× faster at 96 × 48 (2.1e10) and 3.7× at 128 × 64 (6.5e10), with less fill
+# 1.7× faster at 96 × 48 (2.1e10) and 2-4× at 128 × 64 (6.5e10), with less fill
 # (bench/README.md, "Sparse direct solvers").
 BAND_FLOPS_LIMIT = 5e9
 

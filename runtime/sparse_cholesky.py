@@ -1,8 +1,8 @@
 """Supernodal sparse Cholesky for large symmetric positive definite systems of one pattern.
 
 CHOLMOD (SuiteSparse) as CVXOPT's wheels bundle it, with its AMD fill-reducing ordering:
-on the plate's Newton matrices from 128 × 64 elements up it factorises 3-4× faster than the
-banded Cholesky and 30× faster than SuperLU, with less fill than either (bench/README.md,
+on the plate's Newton matrices of 128 × 64 elements it refactorises 2-4× faster than the
+banded Cholesky and 20-40× faster than SuperLU, with less fill than either (bench/README.md,
 "Sparse direct solvers").
 """
 import weakref
