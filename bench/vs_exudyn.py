@@ -154,6 +154,7 @@ def run_exudyn(peer, n_el, tip_mass, t_end):
     s.timeIntegration.generalizedAlpha.spectralRadius = RHO_INF
     s.timeIntegration.newton.relativeTolerance = PEER_NEWTON_RTOL
     s.timeIntegration.verboseMode = 0
+    s.parallel.numberOfThreads = 1
     s.solution.file.write = False
     s.solution.sensors.writePeriod = DT
     s.show.computationTime = False
@@ -178,12 +179,21 @@ def worker(spec):
     Path(spec["result"]).write_text(json.dumps({"wall": wall, "t": list(t), "z": list(z)}))
 
 
+class RunFailed(RuntimeError):
+    pass
+
+
 def in_subprocess(spec, threads):
     """One timing in a fresh interpreter, with OMP_NUM_THREADS set before anything imports."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     with tempfile.TemporaryDirectory() as tmp:
         spec = dict(spec, result=str(Path(tmp) / "result.json"))
-        subprocess.run([sys.executable, __file__, "--worker", json.dumps(spec)], env=env, check=True)
+        p = subprocess.run([sys.executable, __file__, "--worker", json.dumps(spec)], env=env,
+                           stderr=subprocess.PIPE, text=True)
+        if p.returncode:
+            sys.stderr.write(p.stderr)
+            last = (p.stderr.strip().splitlines() or ["no message"])[-1]
+            raise RunFailed(f"{spec['side']} ({threads} thread(s)) failed: {last[:120]}")
         r = json.loads(Path(spec["result"]).read_text())
     return r["wall"], np.array(r["t"]), np.array(r["z"])
 
@@ -225,7 +235,11 @@ def main():
           "max abs tip z difference (m, at s) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for run in (r for r in RUNS if r.key in keys):
-        c = compare(run, scale)
+        try:
+            c = compare(run, scale)
+        except RunFailed as err:     # one failed run does not take the others with it
+            print(f"| {run.label} | {PEER_NAMES[run.peer]} | {err} | | | | | | |", flush=True)
+            continue
         label = c["run"] if scale == 1.0 else f"{c['run']} (--quick: {c['t_end']:g} s)"
         print(f"| {label} | {c['peer']} | {c['ancf_1']:.2f} | {c['ancf_2']:.2f} | {c['peer_wall']:.2f} | "
               f"{c['ancf_1'] / c['peer_wall']:.2f}×, {c['ancf_2'] / c['peer_wall']:.2f}× | "
