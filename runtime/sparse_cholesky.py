@@ -36,8 +36,10 @@ class SparseCholesky:
         # The upper triangle in CSR order is the lower triangle in CSC order, as CHOLMOD
         # stores it: its values can go straight into the CVXOPT matrix at each factorisation.
         self._upper = np.flatnonzero(A.indices >= rows)
-        self._S = spmatrix(matrix(A.data[self._upper]), matrix(A.indices[self._upper].tolist(), tc="i"),
-                           matrix(rows[self._upper].tolist(), tc="i"), (n, n))
+
+        def index(i):       # an int64 array becomes CVXOPT's integer matrix without a copy to lists
+            return matrix(np.ascontiguousarray(i[self._upper], dtype=np.int64))
+        self._S = spmatrix(matrix(A.data[self._upper]), index(A.indices), index(rows), (n, n))
         self._slots = [None, None]      # (factor, weak reference to the solve function using it)
         self._turn = 0
 
