@@ -46,6 +46,8 @@ cdef int MAX_X = 16            # joint variables: r_i, τ1, τ2, r_j, orientatio
 cdef int JOINT_ROWS = 11       # rows of the generated joint kernel
 # Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
 cdef int MAX_SKIP = 8
+# Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
+cdef int PARALLEL_TANGENTS = 16
 
 
 cdef inline double _now() noexcept nogil:
@@ -132,7 +134,7 @@ cdef class Stepper:
         self.u0 = L["u0"]
         self.damping = L["damping"]
         self.alpha, self.a1, self.a2, self.b1, self.b2 = L["damping_coefficients"]
-        self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 64)
+        self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 128)
         shape = (self.ne, 48)
         self.E, self.Ve, self.Ae, self.Qe = (np.zeros(shape) for _ in range(4))
         self.Ke = np.zeros((self.ne, 48, 48))
@@ -207,7 +209,9 @@ cdef class Stepper:
         cdef Py_ssize_t e
         cdef int ne = self.ne, threads = self.nthreads
         cdef bint both = tangent and exact
-        if threads > 1 and ne >= (2 if tangent else self.par_min):
+        # Threads only where each has real work: a parallel region that waits for a thread the
+        # system has not scheduled costs more than a small mesh's whole loop.
+        if threads > 1 and ne >= (PARALLEL_TANGENTS if tangent else self.par_min):
             for e in prange(ne, num_threads=threads, schedule="static"):
                 self._element(e, tangent, both)
         else:
