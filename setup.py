@@ -11,11 +11,13 @@ from setuptools import Extension, setup
 
 cflags = shlex.split(os.environ.get("ANCF_CFLAGS", "-O3 -march=native")) + ["-fopenmp"]
 # Module -> source: the generated kernels, and the compiled step that calls them.
-SOURCES = {"plate_kernels": "generated/plate_kernels.pyx", "multibody_kernels": "generated/multibody_kernels.pyx",
+SOURCES = {"plate_kernels": "generated/plate_kernels.pyx",
+           "multibody_kernels": "generated/multibody_kernels.pyx",
            "stepper": "runtime/stepper.pyx"}
 PACKAGE = {"plate_kernels": "ancf.generated", "multibody_kernels": "ancf.generated", "stepper": "ancf"}
 extensions = [
-    Extension(f"{PACKAGE[name]}.{name}", [SOURCES[name]], extra_compile_args=cflags, extra_link_args=["-fopenmp"])
+    Extension(f"{PACKAGE[name]}.{name}", [SOURCES[name]], extra_compile_args=cflags,
+              extra_link_args=["-fopenmp"])
     for name in os.environ.get("ANCF_EXTENSIONS", ",".join(SOURCES)).split(",")
 ]
 setup(ext_modules=cythonize(extensions, compiler_directives={"language_level": 3}, quiet=True))

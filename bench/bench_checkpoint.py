@@ -7,14 +7,15 @@ import statistics
 import sys
 import tempfile
 import time
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 from ancf import resume
 from ancf.case import load_case, parse_case
 from ancf.commands import simulate, system_of
 
-text = (open(load_case("free_plate").source).read().replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1")
+text = (Path(load_case("free_plate").source).read_text().replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1")
         .replace("t_end = 1.0", "t_end = 10.0"))
 case = parse_case(tomllib.loads(text))
 model, o = system_of(case), case.output
@@ -39,7 +40,8 @@ with tempfile.TemporaryDirectory() as tmp:
     for _ in range(int(sys.argv[1]) if len(sys.argv) > 1 else 4):
         for checkpoints in (False, True):     # interleaved: the machine's drift hits both
             t = time.perf_counter()
-            simulate(model, case.solver, o.points, Path(tmp) / str(checkpoints), o.vtk_every, o.every, False, False,
+            simulate(model, case.solver, o.points, Path(tmp) / str(checkpoints), o.vtk_every, o.every, False,
+                     False,
                      case=case if checkpoints else None)
             walls[checkpoints].append(time.perf_counter() - t)
 for checkpoints, w in walls.items():

@@ -82,10 +82,10 @@ def main():
         for ne in (1, 12, 1000):
             e = np.tile(reference.flat_element(A, B), (ne, 1)) + 1e-3 * rng.standard_normal((ne, 48))
             Q, K = np.empty((ne, 48)), np.empty((ne, 48, 48))
-            kf = ne * rate(lambda: compiled.force(e, out=Q), args.seconds)
-            kt = ne * rate(lambda: compiled.force_tangent(e, out=(Q, K)), args.seconds)
-            of = ne * rate(lambda: oracle.force(e), args.seconds)
-            ot = ne * rate(lambda: oracle.force_tangent(e), args.seconds)
+            kf = ne * rate(lambda e=e, Q=Q: compiled.force(e, out=Q), args.seconds)
+            kt = ne * rate(lambda e=e, Q=Q, K=K: compiled.force_tangent(e, out=(Q, K)), args.seconds)
+            of = ne * rate(lambda e=e: oracle.force(e), args.seconds)
+            ot = ne * rate(lambda e=e: oracle.force_tangent(e), args.seconds)
             gf, gt = kf * f_force / 1e9, kt * f_tangent / 1e9
             print(f"| {ne} | {kf:,.0f} | {of:,.0f} | {kf / of:.1f}x | {kt:,.0f} | {ot:,.0f} | {kt / ot:.1f}x "
                   f"| {kf / kt:.1f}x | {gf:.2f}, {gt:.2f} | {100 * gf * 1e9 / dgemm:.0f}%, {100 * gt * 1e9 / dgemm:.0f}% |")

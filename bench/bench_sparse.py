@@ -37,6 +37,7 @@ CACHE = Path(tempfile.gettempdir()) / "ancf-bench-sparse"
 def newton_matrix_of(case_name, n1, n2):
     """The Newton matrix of the case at its flat, resting state for a dt = 2 ms step."""
     import dataclasses
+
     from ancf.case import Damping, Mesh, load_case
     from ancf.commands import system_of
     from ancf.dynamic import coefficients
@@ -116,7 +117,8 @@ def upper_with_diagonal(A):
     rows): PARDISO and QDLDL need them."""
     T = sps.triu(A, format="coo")
     n, diag = A.shape[0], np.arange(A.shape[0])
-    U = sps.coo_matrix((np.r_[T.data, np.zeros(n)], (np.r_[T.row, diag], np.r_[T.col, diag])), A.shape).tocsc()
+    U = sps.coo_matrix((np.r_[T.data, np.zeros(n)], (np.r_[T.row, diag], np.r_[T.col, diag])),
+                       A.shape).tocsc()
     U.sort_indices()
     return U
 
@@ -249,7 +251,8 @@ def in_subprocess(name, kind, mesh, timeout):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--meshes", default="32x16,64x32,128x64")
-    ap.add_argument("--saddle", default="32x16,64x32", help="meshes for the loaded plate's saddle point ('' for none)")
+    ap.add_argument("--saddle", default="32x16,64x32",
+                    help="meshes for the loaded plate's saddle point ('' for none)")
     ap.add_argument("--only", default="", help="comma-separated substrings of candidate names")
     ap.add_argument("--timeout", type=float, default=300)
     ap.add_argument("--worker", help=argparse.SUPPRESS)
@@ -258,7 +261,8 @@ def main():
         print(json.dumps(measure(*json.loads(args.worker))))
         return
     names = [n for n in CANDIDATES if not args.only or any(s in n for s in args.only.split(","))]
-    jobs = [("spd", m) for m in args.meshes.split(",") if m] + [("saddle", m) for m in args.saddle.split(",") if m]
+    jobs = [("spd", m) for m in args.meshes.split(",") if m] + [("saddle",
+                                                                 m) for m in args.saddle.split(",") if m]
     print("| matrix | unknowns | nnz(S) | solver | first factorisation (s) | refactorisation (s) | solve (ms) | "
           "rel. residual | factor nnz | peak memory (MB) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -268,11 +272,13 @@ def main():
         for name in names:
             r = in_subprocess(name, kind, mesh, args.timeout)
             if "error" in r:
-                print(f"| {label} | {A.shape[0]} | {A.nnz:,} | {name} | – | – | – | {r['error']} | – | – |", flush=True)
+                print(f"| {label} | {A.shape[0]} | {A.nnz:,} | {name} | – | – | – | {r['error']} | – | – |",
+                      flush=True)
                 continue
             fill = f"{r['fill']:,}" if r["fill"] else "–"
             print(f"| {label} | {r['n']} | {r['nnz']:,} | {name} | {r['first_s']:.3f} | {r['refactor_s']:.3f} | "
-                  f"{1e3 * r['solve_s']:.2f} | {r['residual']:.1e} | {fill} | {r['peak_mb']:.0f} |", flush=True)
+                  f"{1e3 * r['solve_s']:.2f} | {r['residual']:.1e} | {fill} | {r['peak_mb']:.0f} |",
+                  flush=True)
 
 
 if __name__ == "__main__":

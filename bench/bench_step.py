@@ -45,7 +45,8 @@ def measure(case_name, n1, n2, newton, steps, compiled=True):
     t = integ.timing
     per = lambda x: 1e3 * x / t.steps  # noqa: E731
     kernels = (st.t_kernels - k0) if st else float("nan")
-    return {"mesh": f"{n1}x{n2}", "dofs": model.n + model.m, "newton": newton + ("" if compiled else " (Python)"),
+    return {"mesh": f"{n1}x{n2}", "dofs": model.n + model.m,
+            "newton": newton + ("" if compiled else " (Python)"),
             "storage": st.storage if st else "-", "step_ms": 1e3 * wall / t.steps,
             "kernel_ms": per(kernels), "assembly_ms": per(t.assembly - kernels) if st else per(t.assembly),
             "factor_ms": per(t.factorization), "solve_ms": per(t.solve), "python_ms": per(t.python()),
@@ -69,7 +70,8 @@ def main():
     for mesh in args.meshes.split(","):
         n1, n2 = map(int, mesh.split("x"))
         steps = args.steps or max(3, int(4e4 / (n1 * n2 * 12)))
-        runs = [(newton, True) for newton in args.newton.split(",")] + ([("full", False)] if args.python else [])
+        runs = [(newton,
+                 True) for newton in args.newton.split(",")] + ([("full", False)] if args.python else [])
         for newton, compiled in runs:
             r = measure(args.case, n1, n2, newton, steps, compiled)
             print(f"| {r['mesh']} | {r['dofs']} | {r['newton']} | {r['storage']} | {r['step_ms']:.2f} | "

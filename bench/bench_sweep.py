@@ -42,7 +42,8 @@ def main():
         with Engine(workers=args.workers) as engine:
             t_start = time.perf_counter() - t0
             engine.client.gather(engine.client.map(run_case, cases[:args.workers],
-                                                   [str(tmp / f"warm{i}") for i in range(args.workers)], pure=False))
+                                                   [str(tmp / f"warm{i}") for i in range(args.workers)],
+                                                   pure=False))
             t0 = time.perf_counter()
             results = engine.run([(c, tmp / f"dask{i}") for i, c in enumerate(cases)])
             t_cluster = time.perf_counter() - t0

@@ -67,6 +67,7 @@ PEER_NAMES = {"cable": "Exudyn ANCF cable", "plate": "Exudyn ANCF thin plate"}
 def run_ancf(case_file, t_end, out):
     """Wall time of ancf.run on the case, and the tip's (t, z)."""
     import dataclasses
+
     import ancf
     case = ancf.load_case(str(HERE / "cases" / case_file))
     case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=t_end),

@@ -22,7 +22,8 @@ from ancf.commands import run
 def tip_history(case, dt, tol_time=0.0, t_end=2.0):
     solver = dataclasses.replace(case.solver, dt=dt, t_end=t_end, tol_time=tol_time,
                                  dt_max=t_end / 20 if tol_time else 0.0)
-    case = dataclasses.replace(case, solver=solver, output=dataclasses.replace(case.output, vtk_every=0, plot=False))
+    case = dataclasses.replace(case, solver=solver,
+                               output=dataclasses.replace(case.output, vtk_every=0, plot=False))
     with tempfile.TemporaryDirectory() as out:
         summary = run(case, out, progress=False)
         with open(Path(out) / "points.csv", newline="") as fh:
@@ -45,7 +46,8 @@ def main():
     print("|---|---|---|---|---|---|")
     swing = np.ptp(x_ref[:, 2])
     runs = [(f"dt = {float(dt) * 1e3:g} ms", float(dt), 0.0) for dt in args.dts.split(",")]
-    runs += [(f"tol_time = {float(tol):g}", float(args.dts.split(",")[0]), float(tol)) for tol in args.tols.split(",")]
+    runs += [(f"tol_time = {float(tol):g}", float(args.dts.split(",")[0]),
+              float(tol)) for tol in args.tols.split(",")]
     for name, dt, tol in runs:
         t, x, s = tip_history(case, dt, tol, args.t_end)
         on_ref = np.column_stack([np.interp(t_ref, t, x[:, c]) for c in range(3)])

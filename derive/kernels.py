@@ -58,7 +58,8 @@ def energy_kernels(normalization):
 def strain_kernel(normalization):
     q, r = energy.local_vectors()
     vals = strain.green_strain(r[0], r[1]) + strain.curvature(*r, normalization)
-    return pointwise("strain_curvature", "const double* q, double* out", [(f"out[{i}]", v) for i, v in enumerate(vals)],
+    return pointwise("strain_curvature", "const double* q, double* out",
+                     [(f"out[{i}]", v) for i, v in enumerate(vals)],
                      _slots(q, "q"), "(ε11, ε22, ε12, κ11, κ22, κ12)")
 
 
@@ -66,7 +67,8 @@ def hermite_kernel():
     p, l = sp.symbols("p l", positive=True)
     s = hermite.beam_functions(p, l)
     rows = [sp.diff(f, p, order) for order in range(3) for f in s]
-    return pointwise("hermite", "double p, double l, double* out", [(f"out[{i}]", sp.expand(e)) for i, e in enumerate(rows)],
+    return pointwise("hermite", "double p, double l, double* out",
+                     [(f"out[{i}]", sp.expand(e)) for i, e in enumerate(rows)],
                      {p: "p", l: "l"}, "s_k, s_k', s_k'' at p (12, order-major)")
 
 
@@ -78,8 +80,10 @@ def mass_kernels():
     sbar = mass.plate_load(a, b)
     slots = {a: "a", b: "b", mu: "mu"}
     return [
-        pointwise("mass16", "double a, double b, double mu, double* M", upper, slots, "μ M̂_a ⊗ M̂_b (16×16); M = this ⊗ I3"),
-        pointwise("load16", "double a, double b, double* out", [(f"out[{k}]", sbar[k]) for k in range(16)], slots,
+        pointwise("mass16", "double a, double b, double mu, double* M", upper, slots,
+                  "μ M̂_a ⊗ M̂_b (16×16); M = this ⊗ I3"),
+        pointwise("load16", "double a, double b, double* out", [(f"out[{k}]", sbar[k]) for k in range(16)],
+                  slots,
                   "S̄ = ∫∫ S dP (16); Q_g = μ S̄ ⊗ g"),
     ]
 
@@ -88,7 +92,8 @@ def rigidity_kernel():
     E11, E22, G12, nu12, h = sp.symbols("E11 E22 G12 nu12 h", positive=True)
     D = energy.rigidities(E11, E22, G12, nu12, h)
     return pointwise("rigidities",
-                     "double E11, double E22, double G12, double nu12, double h, double* out", [(f"out[{i}]", d) for i, d in enumerate(D)],
+                     "double E11, double E22, double G12, double nu12, double h, double* out",
+                     [(f"out[{i}]", d) for i, d in enumerate(D)],
                      {E11: "E11", E22: "E22", G12: "G12", nu12: "nu12", h: "h"},
                      "(D11, D22, D12, D1122) of an orthotropic plate")
 
@@ -120,7 +125,8 @@ def body_kernels(kind):
         pointwise(f"body_inertia{suffix}", "const double* p, const double* pd, const double* pdd, "
                   "const double* J, double* F, double* Fq, double* Fv, double* Fa", outs, slots,
                   f"{kind}: F = d/dt ∂T/∂q̇ − ∂T/∂q and ∂F/∂q, ∂F/∂q̇, ∂F/∂q̈ ({n}×{n} each)"),
-        pointwise(f"body_frame{suffix}", "const double* p, const double* pd, const double* J, double* A, double* T",
+        pointwise(f"body_frame{suffix}",
+                  "const double* p, const double* pd, const double* J, double* A, double* T",
                   [(f"A[{i}]", A[i // 3, i % 3]) for i in range(9)] + [("T[0]", T)], slots,
                   f"{kind}: A (3×3, row-major) and the rotational kinetic energy"),
     ]

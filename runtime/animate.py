@@ -64,7 +64,8 @@ def field_values(mesh, name):
             return np.linalg.norm(v, axis=1), f"|{name}| ({FIELDS.get(name, ((), '?'))[1]})"
         return v, f"{name} ({FIELDS.get(name, ((), '?'))[1]})"
     if comp in ("x", "y", "z") and base in data and np.ndim(data[base]) == 2:
-        return np.asarray(data[base], float)[:, "xyz".index(comp)], f"{name} ({FIELDS.get(base, ((), '?'))[1]})"
+        return np.asarray(data[base], float)[:,
+                                             "xyz".index(comp)], f"{name} ({FIELDS.get(base, ((), '?'))[1]})"
     vectors = [k for k in data if np.ndim(data[k]) == 2]
     choices = sorted(data) + [f"{k}_{c}" for k in vectors for c in "xyz"]
     raise AnimateError(f"--field {name!r}: the frames have {', '.join(choices)}")
@@ -104,7 +105,8 @@ def _draw(ax, mesh, bodies, values, cmap, norm):
     axis = bodies.point_data["axis"]
     lines = bodies.cells_dict.get("line", [])
     ax.add_collection3d(Line3DCollection([bodies.points[line] for line in lines], linewidths=2.0,
-                                         colors=[_AXIS_COLOURS.get(int(axis[line[1]]), "k") for line in lines]))
+                                         colors=[_AXIS_COLOURS.get(int(axis[line[1]]),
+                                                                   "k") for line in lines]))
 
 
 def render(frames, field="displacement", view="iso", progress=True, size=(6.4, 4.8), dpi=100):
@@ -173,7 +175,8 @@ def write_mp4(path, images, seconds):
     h, w = images[0].shape[:2]
     fps = 1.0 / float(np.median(seconds))
     cmd = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
-           "-r", f"{fps:.6g}", "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p", str(path)]
+           "-r", f"{fps:.6g}", "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
+           str(path)]
     done = subprocess.run(cmd, input=b"".join(im.tobytes() for im in images), capture_output=True)
     if done.returncode:
         raise AnimateError(f"ffmpeg failed writing {path}: {done.stderr.decode(errors='replace').strip()}")

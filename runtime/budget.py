@@ -84,7 +84,8 @@ def _env_limit(name, parse, default):
     value = parse(text)
     if value is None or not value > 0:
         raise CaseError(f"environment variable {name} = {text!r}: expected "
-                        + ("a size such as 64G or 500M" if name == MEMORY_ENV else "a positive number of steps"))
+                        + ("a size such as 64G or 500M" if name == MEMORY_ENV
+                           else "a positive number of steps"))
     return value
 
 

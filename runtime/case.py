@@ -16,12 +16,12 @@ import difflib
 import math
 import numbers
 import os
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Optional, Union
 
 import numpy as np
+import tomllib
 
 __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
@@ -147,7 +147,7 @@ class Solver:
     t_end: float = 1.0
     rho_inf: float = 0.8
     load_steps: int = 10
-    newton: str = "modified"  # reuse the Newton matrix while it contracts ('full': a fresh one every iteration)
+    newton: str = "modified"  # reuse the Newton matrix while it contracts ('full': fresh every iteration)
     tol: float = 1e-8      # relative residual
     max_iter: int = 30
     gauss: int = 5
@@ -674,7 +674,7 @@ def parse_case(data: Mapping, source: str = "<dict>", *, title: Optional[str] = 
     try:
         case = _parse(data, str(source), title)
         _check_scales(case)
-        from ancf import budget   # imports CaseError from here
+        from ancf import budget  # imports CaseError from here
         budget.check(case)
         return case
     except RecursionError:

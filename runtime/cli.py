@@ -45,8 +45,15 @@ def _simulation(command):
         from ancf import budget
         from ancf.case import CaseError, Mesh, load_case
         from ancf.commands import COMMANDS, SimulationError
-        from ancf.guard import (Interrupted, OutputError, collect_warnings, describe, exit_code,
-                                output_folder, terminate_as_interrupt)
+        from ancf.guard import (
+            Interrupted,
+            OutputError,
+            collect_warnings,
+            describe,
+            exit_code,
+            output_folder,
+            terminate_as_interrupt,
+        )
         from ancf.resume import ResumeError
 
         def say(text):
@@ -176,9 +183,9 @@ def _study(command, prepare, work):
 
 
 def _sweep_points(args):
+    from ancf.case import CaseError
     from ancf.study import parse_set
     from ancf.sweep import prepare
-    from ancf.case import CaseError
     sets = [parse_set(text) for text in args.set]
     for key in (args.plot.split(",") if args.plot else []):
         if key not in [k for k, _ in sets]:
@@ -212,7 +219,8 @@ def _window(text):
 def _fit_problem(args):
     from ancf.fit import Problem, read_measured
     t, y = read_measured(args.data, args.t, args.column, args.window)
-    return Problem(args.case, [p.strip() for p in args.params.split(",")], t, y, args.sim_column or args.column,
+    return Problem(args.case, [p.strip() for p in args.params.split(",")], t, y,
+                   args.sim_column or args.column,
                    args.out)
 
 
@@ -295,7 +303,8 @@ def parser():
     a = sub.add_parser("animate", help="a GIF (or MP4, with ffmpeg) of a run's frames, coloured by a field")
     a.add_argument("dir", help="a run's output folder (with plate.pvd and vtk/)")
     a.add_argument("--field", default="displacement",
-                   help="a frame field (README: Fields), a vector's magnitude or name_x|y|z (default: displacement)")
+                   help="a frame field (README: Fields), a vector's magnitude or name_x|y|z "
+                        "(default: displacement)")
     a.add_argument("--view", default="iso", choices=("front", "side", "iso"), help="camera (default: iso)")
     a.add_argument("--out", help="the file, .gif or .mp4 (default: DIR/animation.gif)")
     a.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -312,7 +321,8 @@ def parser():
     w.add_argument("--n", type=int, help="points of a random or Latin-hypercube sample")
     w.add_argument("--seed", type=int, default=0, help="of the random / lhs sample (default 0)")
     w.add_argument("--out", default="out", help="output folder (default: out)")
-    w.add_argument("--plot", metavar="KEY[,KEY2]", help="the keys sweep.png draws against (default: the first two)")
+    w.add_argument("--plot", metavar="KEY[,KEY2]",
+                   help="the keys sweep.png draws against (default: the first two)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     _cluster_options(w)
     w.set_defaults(func=_study("sweep", _sweep_points, _sweep))
@@ -322,15 +332,18 @@ def parser():
     f.add_argument("--t", default="t", help="its time column (default t)")
     f.add_argument("--column", required=True, help="its measured column, e.g. z1")
     f.add_argument("--sim-column", help="the points.csv column it is compared with (default: --column)")
-    f.add_argument("--params", required=True, help="comma-separated key paths, e.g. damping.alpha1,damping.alpha2")
+    f.add_argument("--params", required=True,
+                   help="comma-separated key paths, e.g. damping.alpha1,damping.alpha2")
     f.add_argument("--window", type=_window, help="T0,T1: fit only these times (s)")
     f.add_argument("--out", default="out", help="output folder (default: out)")
     f.add_argument("--quiet", action="store_true", help="no progress lines")
     _cluster_options(f)
     f.set_defaults(func=_study("fit", _fit_problem, _fit))
-    r = sub.add_parser("paper", help="the paper's study: convergence, free and loaded plate, E and damping; report.md")
+    r = sub.add_parser("paper",
+                       help="the paper's study: convergence, free and loaded plate, E and damping; report.md")
     r.add_argument("--out", default="out/paper", help="output folder (default: out/paper)")
-    r.add_argument("--short", action="store_true", help="shortened spans (CI): the loaded plate over 0.6 s (its first swing)")
+    r.add_argument("--short", action="store_true",
+                   help="shortened spans (CI): the loaded plate over 0.6 s (its first swing)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     _cluster_options(r)
     r.set_defaults(func=_study("paper", lambda args: None, _paper))

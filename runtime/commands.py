@@ -55,7 +55,8 @@ def _static(case, out, progress):
         result = solve_static(model, s.load_steps, s.tol, s.max_iter, log=log)
     x = model.full(result.u)
     summary = _base_summary(case, "static")
-    summary.update(status="ok", points=point_records(model, case.output.points, x), bodies=body_records(model, result.u),
+    summary.update(status="ok", points=point_records(model, case.output.points, x),
+                   bodies=body_records(model, result.u),
                    load_steps=result.load_steps, iterations=result.iterations,
                    wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
     if case.output.vtk_every:
@@ -164,7 +165,8 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                 scheduled = n % every == 0 or last or (vtk_every and n % vtk_every == 0)
                 if scheduled or stop.signum:
                     rec.record(new.t, new.u, integ.energies(new), n, new.v)
-                at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new, n) + at[2:]
+                at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new,
+                                                                                                  n) + at[2:]
                 state = new
                 if scheduled:
                     checkpoint()
@@ -186,7 +188,8 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
             rec.close()
             checkpoint(force=True)    # where the run stops: the last converged state
         except OSError as err:
-            error = error or f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: {describe(err)}"
+            error = error or (f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: "
+                              f"{describe(err)}")
     state = at[0]
     interrupted = stop is not None and stop.signum is not None and not error
     if interrupted:
@@ -257,7 +260,8 @@ def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), 
     out = Path(out)
     names = [f"{n1}x{n2}" for n1, n2 in meshes]
     t0 = time.perf_counter()
-    jobs = [(dataclasses.replace(case, mesh=Mesh(n1, n2)), out / name) for (n1, n2), name in zip(meshes, names)]
+    jobs = [(dataclasses.replace(case, mesh=Mesh(n1, n2)), out / name) for (n1, n2),
+            name in zip(meshes, names)]
     with Engine(scheduler, workers) as engine:
         runs = engine.run(jobs, progress, "ancf convergence")
     results, series = [], []
@@ -267,7 +271,7 @@ def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), 
         s = json.loads((out / name / "summary.json").read_text())
         results.append({"mesh": name, "points": s["points"], "bodies": s["bodies"],
                         "steps": s["steps"], "wall_time_s": s["wall_time_s"]})
-        rows = list(csv.reader(open(out / name / "points.csv")))[1:]
+        rows = list(csv.reader(Path(out / name / "points.csv").read_text().splitlines()))[1:]
         series.append((name, np.array(rows, dtype=float)))
     summary = _base_summary(case, "convergence")
     summary.update(meshes=results, points=results[-1]["points"], wall_time_s=time.perf_counter() - t0)

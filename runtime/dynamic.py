@@ -23,11 +23,12 @@ def _failure(kind, s, h, detail):
         return SimulationError(f"the Newton matrix is singular in {where} ({detail}); check the boundary "
                                "conditions and joints (a body needs its joint to hold it)")
     if kind == "not finite":
-        return SimulationError(f"Newton diverged in {where}: the residual is not finite at iteration {detail}")
+        return SimulationError(f"Newton diverged in {where}: the residual is not finite at iteration "
+                               f"{detail}")
     res_norm, max_iter, tol, cons = detail
     return SimulationError(f"Newton did not converge in {where}: residual {res_norm:.3e} after {max_iter} "
-                           f"iterations (tolerance {tol:.3e}" + (f"; constraint violation {cons:.3e} m" if cons else "")
-                           + ")")
+                           f"iterations (tolerance {tol:.3e}"
+                           + (f"; constraint violation {cons:.3e} m" if cons else "") + ")")
 
 METHODS = ("generalized-alpha", "hht-alpha")
 NEWTON = ("full", "modified")
@@ -87,7 +88,7 @@ class Integrator:
     dt: float
     rho_inf: float = 0.8
     method: str = "generalized-alpha"
-    newton: str = "modified"      # modified: reuse the factorisation while it contracts; full: fresh each iterate
+    newton: str = "modified"      # modified: reuse the factorisation while it contracts; full: fresh each
     tol: float = 1e-8
     max_iter: int = 30
     compiled: bool = True         # the compiled step (ancf.stepper); False: the Python reference
@@ -196,7 +197,8 @@ class Integrator:
                 error = dn * dn / (last_dn - dn) if np.isfinite(last_dn) and dn < last_dn else np.inf
             if error <= self.tol * self._length and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it, t0, None, res.scale)
-            if not full and (it % 8 == 0 or (not need_tangent and np.isfinite(last_dn) and dn > MAX_RATE * last_dn)):
+            slow = not need_tangent and np.isfinite(last_dn) and dn > MAX_RATE * last_dn
+            if not full and (it % 8 == 0 or slow):
                 self._solve = None      # modified Newton converging slowly: refresh the tangent
             last_dn = dn
             previous = res_norm
@@ -225,7 +227,8 @@ class Integrator:
             raise _failure("singular", s, h, f"{st.storage} factorisation failed")
         if outcome == NOT_FINITE:
             raise _failure("not finite", s, h, it)
-        raise _failure("not converged", s, h, (st.res_norm, self.max_iter, self.tol * max(s.scale, st.external),
+        raise _failure("not converged", s, h,
+                       (st.res_norm, self.max_iter, self.tol * max(s.scale, st.external),
                                                st.cons))
 
     def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power, scale):
@@ -249,7 +252,8 @@ class Integrator:
             if depth >= 3:
                 raise SimulationError(
                     f"{err}; halving the step to {h:.3g} s did not help: try a smaller [solver] dt, "
-                    f"a larger max_iter, rho_inf < 1 for more numerical damping, or newton = \"full\"") from None
+                    "a larger max_iter, rho_inf < 1 for more numerical damping, or newton = \"full\""
+                    ) from None
             mid = self.advance(s, h / 2, depth + 1)
             return self.advance(mid, h / 2, depth + 1)
 
@@ -291,8 +295,9 @@ class StepControl:
             self.recent.clear()
             h *= max(0.2, SAFETY * (limit / error) ** (1 / 3))
             if h < self.h_min:
-                raise SimulationError(f"error control: the step fell below {self.h_min:g} s at t = {s.t:.6g} s "
-                                      f"(local error {error:.3e} m against {limit:.3e} m); raise [solver] tol_time")
+                raise SimulationError(f"error control: the step fell below {self.h_min:g} s at t = "
+                                      f"{s.t:.6g} s (local error {error:.3e} m against {limit:.3e} m); "
+                                      "raise [solver] tol_time")
         new.error = error
         self.recent = (self.recent + [error])[-HISTORY:]
         factor = SAFETY * (limit / max(max(self.recent), 1e-300)) ** (1 / 3)

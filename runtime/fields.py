@@ -135,7 +135,8 @@ def body_mesh(frames, axis_length):
         body += [k + 1] * len(block)
         axis += ids
         e += [A.T] * len(block)
-    cells = [("vertex", np.array(vert)), ("line", np.array(lines))] + ([("hexahedron", np.array(hexes))] if hexes else [])
+    cells = [("vertex", np.array(vert)),
+             ("line", np.array(lines))] + ([("hexahedron", np.array(hexes))] if hexes else [])
     e = np.array(e)
     return meshio.Mesh(np.array(pts), cells, point_data={
         "body": np.array(body, dtype=np.int32), "axis": np.array(axis, dtype=np.int32),

@@ -43,7 +43,8 @@ def read_measured(path, t_col, column, window=None):
         if name not in header:
             raise CaseError(f"--data {path}: no column {name!r} ({what}); it has {', '.join(header)}")
     try:
-        data = np.array([[float(r[header.index(t_col)]), float(r[header.index(column)])] for r in rows[1:] if r])
+        data = np.array([[float(r[header.index(t_col)]),
+                          float(r[header.index(column)])] for r in rows[1:] if r])
     except (ValueError, IndexError) as err:
         raise CaseError(f"--data {path}: a row is not numbers: {err}") from None
     if window:
@@ -152,10 +153,13 @@ def fit(source, data, t_col, column, params, out="out", window=None, scheduler=N
         stderr = np.sqrt(np.abs(np.diag(cov)))
     except np.linalg.LinAlgError:
         stderr = np.full(n, math.inf)
-    result = {"params": dict(zip(prob.params, theta.tolist())), "stderr": dict(zip(prob.params, stderr.tolist())),
+    result = {"params": dict(zip(prob.params, theta.tolist())),
+              "stderr": dict(zip(prob.params, stderr.tolist())),
               "initial": dict(zip(prob.params, theta0.tolist())), "cost": float(sol.cost),
-              "rms": float(np.sqrt(2 * sol.cost / m)), "n_simulations": prob.simulations, "reused": prob.reused,
-              "nfev": int(sol.nfev), "njev": int(sol.njev or 0), "status": int(sol.status), "message": sol.message,
+              "rms": float(np.sqrt(2 * sol.cost / m)), "n_simulations": prob.simulations,
+              "reused": prob.reused,
+              "nfev": int(sol.nfev), "njev": int(sol.njev or 0), "status": int(sol.status),
+              "message": sol.message,
               "case": str(source), "data": str(data), "column": column, "samples": m,
               "window": list(window) if window else None, "wall_time_s": time.perf_counter() - t_start}
     Path(out).mkdir(parents=True, exist_ok=True)

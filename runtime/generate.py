@@ -37,7 +37,8 @@ def source_root(start=None):
     import ancf.generated
     candidates.append(Path(ancf.generated.__file__).resolve().parent.parent)
     for c in candidates:
-        if (c / "derive" / "kernels.py").is_file() and (c / "templates").is_dir() and (c / "generated").is_dir():
+        if (c / "derive" / "kernels.py").is_file() and (c / "templates").is_dir() \
+                and (c / "generated").is_dir():
             return c
     raise GenerateError("ancf generate works on a source checkout: run it inside the ancf repository "
                         "(the folder with derive/, templates/ and generated/) or pass --root")

@@ -164,8 +164,10 @@ def _in_words(category, message):
     if "glyph" in text and "missing" in text:
         return "the title has characters the plot's font lacks; they show as empty boxes in the figures"
     if category == "RuntimeWarning":
-        for key, words in (("overflow", "a floating-point overflow"), ("invalid value", "a NaN (invalid operation)"),
-                           ("divide by zero", "a division by zero"), ("underflow", "a floating-point underflow")):
+        for key, words in (("overflow", "a floating-point overflow"),
+                           ("invalid value", "a NaN (invalid operation)"),
+                           ("divide by zero", "a division by zero"),
+                           ("underflow", "a floating-point underflow")):
             if key in text:
                 return f"{words} occurred in the computation, so results may be meaningless"
     return f"{category}: {message}"

@@ -76,11 +76,13 @@ def fit_damping(t_peaks, amplitudes, omega0, A0=None):
         return van_der_pol_amplitude(t, A0, omega0, x[0], x[1]) - A
 
     best = None
-    for x0 in ((rate, 0.0), (rate, 3 * np.pi * rate / (8 * omega0 * A0)), (1e-3, 3 * np.pi * rate / (4 * omega0 * A0))):
+    for x0 in ((rate, 0.0), (rate, 3 * np.pi * rate / (8 * omega0 * A0)),
+               (1e-3, 3 * np.pi * rate / (4 * omega0 * A0))):
         sol = least_squares(misfit, x0, bounds=([0.0, 0.0], [np.inf, np.inf]), x_scale="jac")
         if best is None or sol.cost < best.cost:
             best = sol
-    return DampingFit(float(best.x[0]), float(best.x[1]), A0, float(omega0), float(np.sqrt(np.mean(best.fun**2))))
+    return DampingFit(float(best.x[0]), float(best.x[1]), A0, float(omega0),
+                      float(np.sqrt(np.mean(best.fun**2))))
 
 
 def drag_coefficients(beta1, beta2, mu):

@@ -79,7 +79,8 @@ class PlateModel:
         self.F = self._external_force()
         self.damping = damping or DampingModel()
         if self.damping.model not in DAMPING_MODELS:
-            raise ValueError(f"damping model {self.damping.model!r}: expected one of {', '.join(DAMPING_MODELS)}")
+            raise ValueError(f"damping model {self.damping.model!r}: expected one of "
+                             f"{', '.join(DAMPING_MODELS)}")
         self._sbar = np.kron(self.element.load(), np.eye(3))      # (3, 48)
         self._buffers = (np.empty((ne, 48)), np.empty((ne, 48, 48)))
 
@@ -149,7 +150,9 @@ class PlateModel:
         at = 0.0 if edge.endswith("0") else (mesh.da if along_p2 else mesh.db)
         for e in mesh.edge_elements(edge):
             for si, wi in zip(s, w):
-                S = shape_functions(at, si, mesh.da, mesh.db) if along_p2 else shape_functions(si, at, mesh.da, mesh.db)
+                S = shape_functions(at, si, mesh.da, mesh.db) if along_p2 else shape_functions(si, at,
+                                                                                               mesh.da,
+                                                                                               mesh.db)
                 np.add.at(F, mesh.dofs[e], wi * np.kron(S, f))
         return F
 
@@ -250,7 +253,8 @@ class PlateModel:
         return {"element": plate_kernels.ELEMENT_KERNEL, "n": self.n, "red": red,
                 "xfix": np.where(red < 0, self.x0[dofs], 0.0),
                 "ta": el.ta, "wa": el.wa, "tb": el.tb, "wb": el.wb, "params": el.params,
-                "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F), "u0": self.u0(),
+                "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F),
+                "u0": self.u0(),
                 "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
                 "damping": DAMPING_MODELS.index(d.model),
                 "damping_coefficients": (d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2),

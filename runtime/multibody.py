@@ -34,7 +34,8 @@ class Orientation:
 
 
 ORIENTATIONS = {
-    "euler-parameters": Orientation(4, (1.0, 0.0, 0.0, 0.0), True, mk.body_inertia, mk.body_frame, mk.joint_many),
+    "euler-parameters": Orientation(4, (1.0, 0.0, 0.0, 0.0), True, mk.body_inertia, mk.body_frame,
+                                    mk.joint_many),
     "cardan": Orientation(3, (0.0, 0.0, 0.0), False, mk.body_inertia_cardan, mk.body_frame_cardan,
                           mk.joint_many_cardan),
 }
@@ -198,7 +199,9 @@ class Mechanism:
             if hessian:
                 # Σ λ_k ∂²Φ_k/∂x² by central differences of the exact Jacobian, in one call.
                 h = 1e-7 * max(1.0, float(np.abs(x).max()))
-                f, Jall = self._joint_jacobians(j, x + np.vstack([np.zeros(nx), h * np.eye(nx), -h * np.eye(nx)]))
+                f, Jall = self._joint_jacobians(j,
+                                                x + np.vstack([np.zeros(nx), h * np.eye(nx),
+                                                               -h * np.eye(nx)]))
             else:
                 f, Jall = self._joint_jacobians(j, x[None])
             phi[j["at"]] = f[0]
@@ -243,7 +246,8 @@ class Mechanism:
             P = plate.A.tocsr()
             indptr = np.concatenate([P.indptr, np.full(self.n - self.np, P.indptr[-1])])
             A = (sps.csr_matrix((P.data, P.indices, indptr), shape=(self.n, self.n))
-                 + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern), shape=(self.n, self.n)))
+                 + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern),
+                                  shape=(self.n, self.n)))
         weights = [load * b.mass * np.linalg.norm(self.plate.gravity) for b in self.bodies]
         return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power,
                         max(plate.external, *weights))

@@ -19,7 +19,8 @@ def point_records(model, points, x):
     P = model.point_matrix(points)
     pos = (P @ x).reshape(-1, 3)
     ref = (P @ model.x0).reshape(-1, 3)
-    return [{"p": [float(p1), float(p2)], "position": pos[i].tolist(), "displacement": (pos[i] - ref[i]).tolist()}
+    return [{"p": [float(p1), float(p2)], "position": pos[i].tolist(),
+             "displacement": (pos[i] - ref[i]).tolist()}
             for i, (p1, p2) in enumerate(points)]
 
 
@@ -71,7 +72,8 @@ COLLECTION_EVERY_S = 0.5    # wall time between rewrites of plate.pvd during a r
 
 def _collection_rows(t, names):
     """plate.pvd's entries of one frame: the plate (part 0) and the bodies (part 1)."""
-    return [f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>' for part, n in enumerate(names)]
+    return [f'    <DataSet timestep="{t:.9g}" part="{part}" file={quoteattr("vtk/" + n)}/>' for part,
+            n in enumerate(names)]
 
 
 class VTKSeries:
@@ -146,7 +148,8 @@ class Recorder:
             rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
             self.times = rows[:, 0].tolist()
             self.positions = list(rows[:, 1:].reshape(len(rows), len(self.points), 3))
-        self._pf, self._points = self._open("points.csv", ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
+        self._pf, self._points = self._open("points.csv",
+                                            ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
                                                                    for c in "xyz"], append)
         self._ef, self._energies = self._open("energies.csv", ["t", "kinetic", "strain", "external",
                                                                "dissipated", "total"], append)
@@ -155,7 +158,8 @@ class Recorder:
         if self.fields:
             self._sampler = FieldSampler(model, self.points)
             self._ff, self._field_rows = self._open("fields.csv", ["t"] + [
-                f"{c}_{i + 1}" for i in range(len(self.points)) for f in self.fields for c in columns(f)], append)
+                f"{c}_{i + 1}" for i in range(len(self.points)) for f in self.fields for c in columns(f)],
+                append)
         self._bodies = bool(getattr(model, "bodies", None))
         if self._bodies:
             self._bf, self._body_rows = self._open("bodies.csv", ["t"] + [
@@ -164,7 +168,7 @@ class Recorder:
         self.plot_info = None
 
     def _open(self, name, header, append):
-        fh = open(self.out / name, "a" if append else "w", newline="")
+        fh = open(self.out / name, "a" if append else "w", newline="")  # noqa: SIM115 (closed by close())
         writer = csv.writer(fh)
         if not append:
             writer.writerow(header)
@@ -188,7 +192,8 @@ class Recorder:
         self._pf.flush()
         self._ef.flush()
         if self._bodies:
-            self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in self.model.body_positions(u).ravel()])
+            positions = self.model.body_positions(u).ravel()
+            self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in positions])
             self._bf.flush()
         if self.fields:
             if v is None and "velocity" in self.fields:
@@ -219,14 +224,16 @@ class Recorder:
         # first MAX_CURVES points at up to MAX_SAMPLES times, and say so.
         shown, n = min(len(self.points), MAX_CURVES), len(self.times)
         rows = np.unique(np.r_[np.arange(0, n, -(-n // MAX_SAMPLES)), n - 1])
-        self.plot_info = {"points": len(self.points), "points_drawn": shown, "samples": n, "samples_drawn": len(rows)}
+        self.plot_info = {"points": len(self.points), "points_drawn": shown, "samples": n,
+                          "samples_drawn": len(rows)}
         if shown < len(self.points):
             title = f"{title}\n(the first {shown} of {len(self.points)} output points)".lstrip()
         t = np.array(self.times)[rows]
         pos = np.array([self.positions[i][:shown] for i in rows])
         d = pos - self.ref[None, :shown]
         path = self.out / "displacements.png"
-        component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points[:shown])],
+        component_plot(path,
+                       [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points[:shown])],
                        "u{} (m)", title)
         import matplotlib.pyplot as plt
         # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).

@@ -99,7 +99,8 @@ def paper(out="out", scheduler=None, workers=None, short=False, progress=True):
         "short": bool(short), "spans_s": span,
         "E_from_paper_frequency": youngs_modulus(PAPER["strip_hz"], *geometry),
         "strip_frequency_hz": f_strip, "E_from_our_frequency": youngs_modulus(f_strip, *geometry),
-        "mu": mu, "table_alpha_from_beta": list(table_alpha), "mu_implied_by_table": PAPER["alpha1"] / PAPER["beta1"],
+        "mu": mu, "table_alpha_from_beta": list(table_alpha),
+        "mu_implied_by_table": PAPER["alpha1"] / PAPER["beta1"],
         "decay": {"beta1": vdp.beta1, "beta2": vdp.beta2, "alpha1": alpha[0], "alpha2": alpha[1],
                   "frequency_hz": omega0 / (2 * np.pi), "peaks": len(tp)},
         "convergence": {k: {"t": v[0], "z": v[1]} for k, v in conv.items()},
@@ -134,19 +135,23 @@ def report(n, figures="."):
         ("Table I: α1 from β1 = 0.17 1/s", "0.53 kg/(s·m²)",
          f"{n['table_alpha_from_beta'][0]:.3f} with μ = ρh = {n['mu']:.2f} kg/m² "
          f"(Table I's pair implies μ = {n['mu_implied_by_table']:.2f})"),
-        ("Table I: α2 from β2 = 0.85 1/m (eq. 36, r = 0.74)", "3.61 kg/m³", f"{n['table_alpha_from_beta'][1]:.2f}"),
+        ("Table I: α2 from β2 = 0.85 1/m (eq. 36, r = 0.74)", "3.61 kg/m³",
+         f"{n['table_alpha_from_beta'][1]:.2f}"),
         ("Damping identified from the free decay (Van der Pol)", "β1 = 0.17, β2 = 0.85",
          f"β1 = {d['beta1']:.3f}, β2 = {d['beta2']:.3f} → α1 = {d['alpha1']:.3f}, α2 = {d['alpha2']:.2f} "
          f"(the run used 0.53, 3.61; {d['peaks']} peaks)"),
-        ("Free plate's oscillation frequency", "— (the strip's: 2.02 Hz)", f"{d['frequency_hz']:.3f} Hz (the plate, from its peaks)"),
+        ("Free plate's oscillation frequency", "— (the strip's: 2.02 Hz)",
+         f"{d['frequency_hz']:.3f} Hz (the plate, from its peaks)"),
         ("Loaded plate: deflection of the tip", "about 25 cm",
-         f"{-conv[PRODUCTION]['z'] * 100:.1f} cm at t = {conv[PRODUCTION]['t']:.2f} s (6×2, bottom of the first swing)"),
+         f"{-conv[PRODUCTION]['z'] * 100:.1f} cm at t = {conv[PRODUCTION]['t']:.2f} s "
+          "(6×2, bottom of the first swing)"),
         ("Convergence: 6×2 ≈ 8×2", "6×2 is enough",
          f"6×2 within {100 * n['production_vs_finest']:.2f} % of 8×2; "
          + ", ".join(f"{k}: {-v['z'] * 100:.1f} cm" for k, v in conv.items())),
     ]
     lines = ["# The paper's study (Yoo et al. 2004) with ancf", "",
-             f"`ancf paper{' --short' if n['short'] else ''}`: the loaded plate over {n['spans_s']['loaded']:g} s, "
+             f"`ancf paper{' --short' if n['short'] else ''}`: the loaded plate over "
+             f"{n['spans_s']['loaded']:g} s, "
              f"the free plate with air drag over {n['spans_s']['free']:g} s"
              + (" (shortened spans for CI)" if n["short"] else "") + f"; {n['wall_time_s']:.0f} s.", "",
              "| quantity | paper | ancf |", "| --- | --- | --- |"]
@@ -206,7 +211,8 @@ def _decay_figure(path, t, z, tp, A, vdp):
     ax.plot(tp, centre + np.where(z[np.searchsorted(t, tp)] > centre, A, -A), "o", ms=3, label="peaks")
     env = van_der_pol_amplitude(t - tp[0], vdp.A0, vdp.omega0, vdp.beta1, vdp.beta2)
     sel = t >= tp[0]
-    ax.plot(t[sel], centre + env[sel], "k--", lw=0.8, label=f"Van der Pol: β1 = {vdp.beta1:.3f}, β2 = {vdp.beta2:.3f}")
+    ax.plot(t[sel], centre + env[sel], "k--", lw=0.8,
+            label=f"Van der Pol: β1 = {vdp.beta1:.3f}, β2 = {vdp.beta2:.3f}")
     ax.plot(t[sel], centre - env[sel], "k--", lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("z (m)")

@@ -111,7 +111,8 @@ def read_case(out, expected_hash):
         record = json.loads(path.read_text())
         case = decode({**record["case"], "source": record["source"]})
     except FileNotFoundError:
-        raise ResumeError(f"{path} is missing, so the case of the checkpoint is unknown; run the case again") from None
+        raise ResumeError(f"{path} is missing, so the case of the checkpoint is unknown; "
+                          "run the case again") from None
     except (OSError, ValueError, KeyError, TypeError) as err:
         raise ResumeError(f"{path} cannot be read ({describe(err) if isinstance(err, OSError) else err}); "
                           "run the case again") from None
@@ -184,7 +185,8 @@ def load(out):
     path = Path(out) / CHECKPOINT
     if not path.is_file():
         raise ResumeError(f"{out} has no checkpoint ({CHECKPOINT}), so there is nothing to resume: it is not "
-                          "the folder of an `ancf run`, or the run stopped before its first step; run the case again")
+                          "the folder of an `ancf run`, or the run stopped before its first step; "
+                          "run the case again")
     try:
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
@@ -203,16 +205,15 @@ def load(out):
 
 def _end_of_rows(path, rows, row_t=None):
     """Where the header and the first `rows` rows of a CSV end (the rest came after the checkpoint)."""
-    try:
-        fh = open(path, "rb")
-    except FileNotFoundError:
-        raise ResumeError(f"{path} is missing: run the case again") from None
-    with fh:
+    if not Path(path).is_file():
+        raise ResumeError(f"{path} is missing: run the case again")
+    with open(path, "rb") as fh:
         line = b""
         for i in range(rows + 1):
             line = fh.readline()
             if not line.endswith(b"\n"):
-                raise ResumeError(f"{path} has {max(i - 1, 0)} rows, fewer than the {rows} of the checkpoint: "
+                raise ResumeError(f"{path} has {max(i - 1, 0)} rows, fewer than the {rows} of the "
+                                  "checkpoint: "
                                   "it was changed after the run; run the case again")
         if row_t is not None and rows and line.split(b",")[0].decode() != f"{row_t:.9g}":
             raise ResumeError(f"{path}: row {rows} is not at t = {row_t:.9g} s as the checkpoint says: "
@@ -262,13 +263,14 @@ def resume(out, case=None, mesh=None, progress=True):
     """Go on with the run in DIR to its t_end. case (a path or bundled name) and mesh, when
     given, must give the case DIR was run with."""
     from ancf.commands import run
-    from ancf.solvers import SimulationError
     from ancf.guard import Interrupted
+    from ancf.solvers import SimulationError
     out = Path(out)
     check_folder(out)
     start = load(out)
     if start.finished:
-        raise ResumeError(f"the run in {out} finished (t = {start.state.t:.6g} s, status ok): nothing to resume")
+        raise ResumeError(f"the run in {out} finished (t = {start.state.t:.6g} s, status ok): "
+                          "nothing to resume")
     stored = read_case(out, start.case_hash)
     given = stored if case is None else cases.load_case(case)
     if mesh:
@@ -278,7 +280,8 @@ def resume(out, case=None, mesh=None, progress=True):
         changed = differences(given, stored)
         raise ResumeError(f"{what} differs from the case the run in {out} was made with ("
                           + "; ".join(changed[:3]) + ("; ..." if len(changed) > 3 else "")
-                          + f"; hash {case_hash(given)[:12]} vs {start.case_hash[:12]}): a resumed run goes on "
+                          + f"; hash {case_hash(given)[:12]} vs {start.case_hash[:12]}): "
+                          "a resumed run goes on "
                           "with its own case; to change it, start a new run")
     previous = _previous_status(out)
     try:

@@ -47,8 +47,9 @@ def band_ordering(indptr, indices, n):
 class DirectSolver:
     """Factorises a sequence of matrices of one sparsity pattern.
 
-    Small systems: dense Cholesky (symmetric) or LU. Larger symmetric ones: banded Cholesky (natural or reverse
-    Cuthill–McKee order, whichever band is narrower, worked out once per pattern) when the
+    Small systems: dense Cholesky (symmetric) or LU. Larger symmetric ones: banded Cholesky
+    (natural or reverse Cuthill–McKee order, whichever band is narrower, worked out once per
+    pattern) when the
     band is narrow; CHOLMOD's supernodal Cholesky (ancf.sparse_cholesky, its ordering and
     analysis once per pattern) when it is wide; SciPy's SuperLU whenever Cholesky finds the
     matrix not positive definite. Larger unsymmetric or indefinite ones (constraints,

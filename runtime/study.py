@@ -307,7 +307,8 @@ class Engine:
                 try:
                     results[i] = future.result()
                 except Exception as err:     # the worker died (KilledWorker) or could not run it
-                    results[i] = {"status": "failed", "error": f"the task failed: {type(err).__name__}: {err}",
+                    results[i] = {"status": "failed",
+                                  "error": f"the task failed: {type(err).__name__}: {err}",
                                   "metrics": {}, "wall_time_s": math.nan, "reused": False}
                 if on_result:
                     on_result(i, results[i])

@@ -105,7 +105,8 @@ def plot(path, keys, points, results, along=None):
     if not ok:
         return None
     names = [m for m in ok[0][1]["metrics"] if m != "steps"] + ["wall_time_s"]
-    value = (lambda r, m: r["wall_time_s"] if m == "wall_time_s" else r["metrics"].get(m, math.nan))
+    def value(r, m):
+        return r["wall_time_s"] if m == "wall_time_s" else r["metrics"].get(m, math.nan)
     xs = [p[along[0]] for p, _ in ok]
     numeric = all(_is_number(x) for x in xs)
     labels = sorted({str(x) for x in xs})
@@ -119,7 +120,8 @@ def plot(path, keys, points, results, along=None):
     for ax, m in zip(axes.ravel(), names):
         if lines:
             for g in groups:
-                sel = [(xpos(p[along[0]]), value(r, m)) for p, r in ok if second is None or json.dumps(p[second]) == g]
+                sel = [(xpos(p[along[0]]), value(r, m)) for p, r in ok
+                       if second is None or json.dumps(p[second]) == g]
                 sel.sort()
                 ax.plot([s[0] for s in sel], [s[1] for s in sel], "o-", ms=4,
                         label=None if second is None else f"{second} = {g}")

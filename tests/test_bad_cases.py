@@ -67,7 +67,8 @@ def test_every_bad_case_gets_one_line_and_exit_code_2(command, tmp_path, capsys,
 
 def test_the_budget_can_be_raised_or_lowered(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("ANCF_MAX_STEPS", "1e8")
-    assert main(["modes", str(CORPUS / "steps_over_budget.toml"), "--out", str(tmp_path / "m"), "--quiet"]) == 0
+    assert main(["modes", str(CORPUS / "steps_over_budget.toml"), "--out", str(tmp_path / "m"),
+                 "--quiet"]) == 0
     monkeypatch.setenv("ANCF_MAX_MEMORY", "100M")    # below even the 6 × 2 mesh's estimate
     assert main(["modes", "free_plate", "--out", str(tmp_path / "m2"), "--quiet"]) == 2
     assert "more than the 100 MiB the budget" in capsys.readouterr().err

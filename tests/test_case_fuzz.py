@@ -4,10 +4,11 @@ import copy
 import math
 import os
 import time
-import tomllib
 import warnings
 from contextlib import contextmanager
+from pathlib import Path
 
+import tomllib
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -15,12 +16,14 @@ from ancf import case as case_module
 from ancf.case import CaseError, bundled_cases, load_case, parse_case
 from ancf.commands import system_of
 
-BASES = {name: tomllib.loads(open(load_case(name).source).read()) for name, _ in bundled_cases()}
+BASES = {name: tomllib.loads(Path(load_case(name).source).read_text()) for name, _ in bundled_cases()}
 KEYS = sorted({k for d in BASES.values() for table in d.values() if isinstance(table, dict) for k in table}
               | {k for d in BASES.values() for table in d.values() if isinstance(table, list)
-                 for entry in table for k in entry} | {"n1", "n2", "tol", "count", "about", "every", "vtk_every",
+                 for entry in table for k in entry} | {"n1", "n2", "tol", "count", "about", "every",
+                                                       "vtk_every",
                                                        "plot", "alpha", "beta1", "beta2", "axis", "joint",
-                                                       "orientation", "method", "newton", "gauss", "max_iter"})
+                                                       "orientation", "method", "newton", "gauss",
+                                                       "max_iter"})
 TABLES = ["plate", "material", "mesh", "boundary", "gravity", "load", "body", "damping", "solver", "modes",
           "output", "title"]
 # What a message must mention: a table, a key, or the environment variable of the budget.
@@ -64,7 +67,8 @@ def mutated_cases(draw):
         if isinstance(target, list) and target:
             target = target[draw(st.integers(0, len(target) - 1))]
         if kind == "mesh":
-            data["mesh"] = {"n1": draw(st.integers(1, 40) | numbers), "n2": draw(st.integers(1, 40) | numbers)}
+            data["mesh"] = {"n1": draw(st.integers(1, 40) | numbers),
+                            "n2": draw(st.integers(1, 40) | numbers)}
         elif kind == "table":
             data[table] = draw(values)
         elif not isinstance(target, dict):

@@ -1,6 +1,7 @@
 """The command line and the output contract of DESIGN.md section 5."""
 import csv
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,7 +26,7 @@ def test_run_writes_the_summary_and_points_csv(free_plate_run):
     (point,) = s["points"]
     assert point["p"] == [0.4, 0.1]
     assert np.allclose(np.array(point["position"]) - [0.4, 0.1, 0.0], point["displacement"], atol=1e-15)
-    rows = list(csv.reader(open(out / "points.csv")))
+    rows = list(csv.reader(Path(out / "points.csv").read_text().splitlines()))
     assert rows[0] == ["t", "x1", "y1", "z1"] and len(rows) == 502
     assert abs(float(rows[-1][0]) - 1.0) < 1e-12
     assert np.allclose([float(v) for v in rows[-1][1:]], point["position"], rtol=0, atol=1e-11)
@@ -36,12 +37,12 @@ def test_run_writes_the_summary_and_points_csv(free_plate_run):
 def test_free_plate_drops_to_twice_its_static_deflection_at_most(free_plate_run):
     # A dead load applied at once: a linear plate would overshoot to exactly twice the static
     # deflection; membrane stiffening keeps the large-deflection plate a little below that.
-    z = np.array([float(r[3]) for r in list(csv.reader(open(free_plate_run / "points.csv")))[1:]])
+    z = np.array([float(r[3]) for r in list(csv.reader(Path(free_plate_run / "points.csv").read_text().splitlines()))[1:]])
     case = load_case("free_plate")
     model = PlateModel.from_case(case)
     static = (model.point_matrix([(0.4, 0.1)]) @ model.full(solve_static(model).u))[2]
     assert 1.8 < z.min() / static < 2.0
-    energies = list(csv.reader(open(free_plate_run / "energies.csv")))
+    energies = list(csv.reader(Path(free_plate_run / "energies.csv").read_text().splitlines()))
     strain = max(float(r[2]) for r in energies[1:])
     assert all(abs(float(r[5])) < 1e-3 * strain for r in energies[1:])   # ρ∞ = 0.8 dissipates little
 
@@ -67,7 +68,7 @@ def test_cases_lists_the_bundled_cases(capsys):
 
 def test_a_bad_case_gets_one_message_and_no_work(tmp_path, capsys):
     path = tmp_path / "bad.toml"
-    path.write_text(open(load_case("free_plate").source).read().replace("nu = 0.3", "nu = 0.7"))
+    path.write_text(Path(load_case("free_plate").source).read_text().replace("nu = 0.3", "nu = 0.7"))
     assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "[material] nu = 0.7: must satisfy -1 < nu < 0.5" in err
@@ -76,7 +77,7 @@ def test_a_bad_case_gets_one_message_and_no_work(tmp_path, capsys):
 
 def test_a_diverging_run_says_where_and_keeps_its_output(tmp_path, capsys):
     path = tmp_path / "diverge.toml"
-    text = open(load_case("free_plate").source).read()
+    text = Path(load_case("free_plate").source).read_text()
     path.write_text(text.replace("t_end = 1.0", "t_end = 1.0\nmax_iter = 1\ntol = 1e-15"))
     out = tmp_path / "o"
     assert main(["run", str(path), "--out", str(out), "--quiet"]) == 1
@@ -84,19 +85,19 @@ def test_a_diverging_run_says_where_and_keeps_its_output(tmp_path, capsys):
     assert "Newton did not converge in step t = 0" in err and "try a smaller [solver] dt" in err
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "failed" and "residual" in s["error"]
-    rows = list(csv.reader(open(out / "points.csv")))
+    rows = list(csv.reader(Path(out / "points.csv").read_text().splitlines()))
     assert rows[0][0] == "t" and rows[1][0] == "0"
 
 
 def test_loaded_plate_runs_with_its_weight(tmp_path):
     path = tmp_path / "loaded.toml"
-    path.write_text(open(load_case("loaded_plate").source).read().replace("t_end = 2.0", "t_end = 0.2"))
+    path.write_text(Path(load_case("loaded_plate").source).read_text().replace("t_end = 2.0", "t_end = 0.2"))
     out = tmp_path / "o"
     assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
     s = json.loads((out / "summary.json").read_text())
     (body,) = s["bodies"]
     assert s["status"] == "ok" and body["joint"] == "fixed" and body["displacement"][2] < -0.05
-    rows = list(csv.reader(open(out / "bodies.csv")))
+    rows = list(csv.reader(Path(out / "bodies.csv").read_text().splitlines()))
     assert rows[0] == ["t", "x1", "y1", "z1"] and len(rows) == 102
     e = s["energies"]
     assert e["dissipated"] > 0 and abs(e["total"]) < 1e-3 * e["strain"]
@@ -115,7 +116,7 @@ def test_static_and_modes_of_the_loaded_plate(tmp_path):
 
 def test_convergence_runs_each_mesh_and_plots(tmp_path):
     path = tmp_path / "short.toml"
-    path.write_text(open(load_case("free_plate").source).read().replace("t_end = 1.0", "t_end = 0.02"))
+    path.write_text(Path(load_case("free_plate").source).read_text().replace("t_end = 1.0", "t_end = 0.02"))
     out = tmp_path / "c"
     assert main(["convergence", str(path), "--meshes", "2x1,4x1", "--out", str(out), "--quiet"]) == 0
     s = json.loads((out / "summary.json").read_text())
@@ -148,7 +149,7 @@ def test_fit_commands(tmp_path, capsys):
 
 def test_failed_static_and_modes_leave_a_summary(tmp_path):
     path = tmp_path / "bad.toml"
-    text = open(load_case("free_plate").source).read()
+    text = Path(load_case("free_plate").source).read_text()
     path.write_text(text.replace("t_end = 1.0", "t_end = 1.0\nmax_iter = 1\ntol = 1e-15\nload_steps = 1"))
     assert main(["static", str(path), "--out", str(tmp_path / "s"), "--quiet"]) == 1
     s = json.loads((tmp_path / "s" / "summary.json").read_text())
@@ -165,7 +166,7 @@ def test_papers_damping_chain_predicts_the_plates_decay(tmp_path, capsys):
     # law must predict the tip's peaks, here from 7 cm down to about 1.4 cm.
     from ancf.identify import peaks, van_der_pol_amplitude
     path = tmp_path / "drag.toml"
-    path.write_text(open(load_case("free_plate_drag").source).read().replace("t_end = 8.0", "t_end = 6.0"))
+    path.write_text(Path(load_case("free_plate_drag").source).read_text().replace("t_end = 8.0", "t_end = 6.0"))
     out = tmp_path / "o"
     assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
     data = np.loadtxt(out / "points.csv", delimiter=",", skiprows=1)

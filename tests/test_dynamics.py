@@ -1,11 +1,11 @@
 """Implicit time integration: energy, period, numerical damping, Newton variants."""
 import numpy as np
 import pytest
+from signals import period
 
 from ancf.dynamic import Integrator, coefficients
 from ancf.model import DampingModel, PlateModel
 from ancf.solvers import natural_modes
-from signals import period
 
 
 def strip(g=-1e-3, damping=None):

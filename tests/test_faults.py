@@ -9,13 +9,14 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from ancf.case import load_case
 from ancf.cli import main
 
-FREE = open(load_case("free_plate").source).read()
+FREE = Path(load_case("free_plate").source).read_text()
 
 
 def case_file(tmp_path, name, text):
@@ -29,7 +30,8 @@ def long_run(tmp_path):
     path = case_file(tmp_path, "long.toml", FREE.replace("t_end = 1.0", "t_end = 100.0"))
     out = tmp_path / "o"
     env = dict(os.environ, OMP_NUM_THREADS="1")
-    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
+    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out),
+                             "--quiet"],
                             stderr=subprocess.PIPE, text=True, env=env)
     deadline = time.monotonic() + 60
     while not ((out / "points.csv").is_file() and len((out / "points.csv").read_text().splitlines()) > 30):
@@ -39,7 +41,7 @@ def long_run(tmp_path):
 
 
 def rows(path):
-    return list(csv.reader(open(path)))
+    return list(csv.reader(Path(path).read_text().splitlines()))
 
 
 def assert_stopped_cleanly(proc, out, signum):
@@ -110,7 +112,8 @@ def test_unusable_output_folders_are_refused_before_any_work(tmp_path, capsys, m
 def test_an_immutable_output_folder(tmp_path, capsys):
     out = tmp_path / "frozen"
     out.mkdir()
-    if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(out)], capture_output=True).returncode:
+    if shutil.which("chattr") is None or subprocess.run(["chattr", "+i", str(out)],
+                                                        capture_output=True).returncode:
         pytest.skip("chattr +i is not available here (needs root on a file system with attributes)")
     try:
         assert main(["static", "free_plate", "--out", str(out), "--quiet"]) == 2
@@ -124,7 +127,8 @@ def test_a_full_disk_is_reported_with_the_path_and_a_summary(tmp_path):
 
     def small_files():   # every file this process writes stops at 20 kB: a full disk, for it
         resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
-    done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", "free_plate", "--out", str(out), "--quiet"],
+    done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", "free_plate", "--out", str(out),
+                           "--quiet"],
                           preexec_fn=small_files, capture_output=True, text=True, timeout=120,
                           env=dict(os.environ, OMP_NUM_THREADS="1"))
     assert done.returncode == 1 and "Traceback" not in done.stderr
@@ -147,7 +151,7 @@ def test_warnings_are_said_once_in_words_and_kept_in_the_summary(tmp_path, capsy
 
 def test_a_singular_static_problem_warns_in_words(tmp_path, capsys):
     # a weight on a spherical joint has no static stiffness about it: LAPACK warns, Newton fails
-    text = open(load_case("loaded_plate").source).read().replace('joint = "fixed"', 'joint = "spherical"')
+    text = Path(load_case("loaded_plate").source).read_text().replace('joint = "fixed"', 'joint = "spherical"')
     path = case_file(tmp_path, "sph.toml", text + "\n").resolve()
     assert main(["static", str(path), "--out", str(tmp_path / "s"), "--quiet"]) == 1
     warning, error = capsys.readouterr().err.splitlines()
@@ -159,9 +163,11 @@ def test_a_singular_static_problem_warns_in_words(tmp_path, capsys):
 
 def test_many_output_points_plot_quickly_and_say_what_is_drawn(tmp_path):
     points = ", ".join(f"[{0.4 * i / 99:.6f}, {0.2 * j / 19:.6f}]" for i in range(100) for j in range(20))
-    text = FREE.replace("t_end = 1.0", "t_end = 0.004").replace("points = [[0.4, 0.1]]", f"points = [{points}]")
+    text = FREE.replace("t_end = 1.0", "t_end = 0.004").replace("points = [[0.4, 0.1]]",
+                                                                f"points = [{points}]")
     t0 = time.perf_counter()
-    assert main(["run", str(case_file(tmp_path, "many.toml", text)), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert main(["run", str(case_file(tmp_path, "many.toml", text)), "--out", str(tmp_path / "o"),
+                 "--quiet"]) == 0
     assert time.perf_counter() - t0 < 20
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert len(s["points"]) == 2000 and s["plot"] == {"points": 2000, "points_drawn": 10, "samples": 3,

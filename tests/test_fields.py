@@ -102,7 +102,8 @@ def test_stretched_cylinder_puts_the_top_surface_on_the_side_of_n(tmp_path):
     R, lam = 0.5, 1.0005
     model = PlateModel(A, B, H, 8, 2, RHO, E, nu12=0.0)
     x = nodal(model, lambda p1, p2: [R * np.sin(lam * p1 / R), p2, R * (1 - np.cos(lam * p1 / R))],
-              lambda p1, p2: [lam * np.cos(lam * p1 / R), 0, lam * np.sin(lam * p1 / R)], lambda p1, p2: [0, 1, 0])
+              lambda p1, p2: [lam * np.cos(lam * p1 / R), 0, lam * np.sin(lam * p1 / R)], lambda p1,
+              p2: [0, 1, 0])
     p, f = frame(tmp_path, model, x)
     nodes = at_nodes(model, p)
     kappa = 1 / R if CURVATURE_NORMALIZATION == "cubed" else lam**2 / R
@@ -219,7 +220,7 @@ def loaded_run(tmp_path_factory):
 
 
 def rows(path):
-    data = list(csv.reader(open(path)))
+    data = list(csv.reader(Path(path).read_text().splitlines()))
     return data[0], np.array(data[1:], dtype=float)
 
 
@@ -260,7 +261,8 @@ def test_fields_csv_holds_the_chosen_fields_at_the_points_and_matches_the_frames
     for t, mesh, _ in read_series(loaded_run):
         (row,) = data[np.abs(data[:, 0] - t) < 1e-9]
         for name in ("eps11", "kappa11", "M11", "von_mises_top"):
-            assert np.isclose(row[header.index(f"{name}_1")], mesh.point_data[name][k], rtol=1e-10, atol=1e-300)
+            assert np.isclose(row[header.index(f"{name}_1")], mesh.point_data[name][k], rtol=1e-10,
+                              atol=1e-300)
         assert np.allclose(row[1:4], mesh.point_data["velocity"][k], rtol=1e-10, atol=1e-15)
     # The velocity is the displacement's rate: a central difference of points.csv agrees to
     # O(dt²) of a 0.1 s swing, 1 % of the largest speed here.
@@ -306,7 +308,8 @@ def test_animate_names_the_fields_it_has_and_needs_ffmpeg_for_mp4(loaded_run, tm
 # ------------------------------------------------------------------ case keys
 
 def case_with(body=None, output=None):
-    data = {"plate": {"length": A, "width": B, "thickness": H}, "material": {"density": RHO, "E": E, "nu": NU},
+    data = {"plate": {"length": A, "width": B, "thickness": H},
+            "material": {"density": RHO, "E": E, "nu": NU},
             "body": [{"mass": 0.26, "inertia": [1e-4, 1e-4, 1e-4], "attach": [0.4, 0.1], **(body or {})}],
             "output": output or {}}
     return parse_case(data)
@@ -320,7 +323,8 @@ def test_body_size_and_output_fields_are_validated():
     with pytest.raises(CaseError, match=r"size = \[0.01, 0.02\]: expected a list of 3 numbers"):
         case_with({"size": [0.01, 0.02]})
     assert case_with(output={"fields": ["eps11", "velocity"]}).output.fields == ("eps11", "velocity")
-    with pytest.raises(CaseError, match=r"\[output\] fields = .*unknown field 'eps_11' \(did you mean 'eps11'\?\)"):
+    with pytest.raises(CaseError,
+                       match=r"\[output\] fields = .*unknown field 'eps_11' \(did you mean 'eps11'\?\)"):
         case_with(output={"fields": ["eps_11"]})
     with pytest.raises(CaseError, match=r"\[output\] fields = 'eps11': expected a list of field names"):
         case_with(output={"fields": "eps11"})

@@ -1,6 +1,7 @@
 """`ancf fit` (issue 9): parameters recovered from synthetic measurements made by ancf itself
 with 1 % noise: Table I's α1, α2 from the free plate's decay, E from a strip's."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +11,7 @@ from ancf.cli import main
 
 
 def _variant(tmp_path, name, replace, extra="vtk_every = 0\nplot = false\n"):
-    text = open(ancf.load_case(name).source).read()
+    text = Path(ancf.load_case(name).source).read_text()
     for old, new in replace:
         assert old in text
         text = text.replace(old, new)
@@ -72,8 +73,10 @@ def test_fit_refuses_bad_input_before_any_run(tmp_path, capsys):
     data.write_text("t,z1\n0,0\n0.1,0.01\n0.2,0.02\n0.3,0.0\n")
     for args, message in ((["--params", "damping.alpha1"], "the case has no value for it to start from"),
                           (["--params", "material.E", "--column", "q"], "no column 'q' (--column)"),
-                          (["--params", "material.E", "--sim-column", "z2"], "--column 'z2': the case's output points give x1, y1, z1")):
-        argv = ["fit", "free_plate", "--data", str(data), "--column", "z1", "--out", str(tmp_path / "o"), *args]
+                          (["--params", "material.E", "--sim-column", "z2"],
+                           "--column 'z2': the case's output points give x1, y1, z1")):
+        argv = ["fit", "free_plate", "--data", str(data), "--column", "z1", "--out", str(tmp_path / "o"),
+                *args]
         if "--column" in args:
             argv.remove("z1")
             argv.remove("--column")

@@ -5,8 +5,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from ancf.derive import damping
-from ancf.identify import (drag_coefficients, fit_damping, peaks, van_der_pol_amplitude,
-                           youngs_modulus)
+from ancf.identify import drag_coefficients, fit_damping, peaks, van_der_pol_amplitude, youngs_modulus
 
 
 def test_auxiliary_problem_constants_are_the_papers():

@@ -1,12 +1,12 @@
 """Rigid bodies and joints: Euler's equations, exact joint Jacobians, a tip mass on a strip."""
 import numpy as np
 import pytest
+from signals import period
 
 from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
 from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
-from signals import period
 
 rng = np.random.default_rng(11)
 
@@ -97,7 +97,8 @@ def test_tip_mass_on_a_strip_vibrates_at_the_rayleigh_frequency(joint):
 
 def test_revolute_joint_keeps_its_axis_and_lets_the_body_swing_about_it():
     # Centre of mass 2 cm beyond the tip, on a hinge along the width axis y.
-    mech = strip_with_mass("revolute", offset=(0.02, 0.0, 0.0), inertia=(1e-6, 1e-6, 1e-6), g=-9.81, mass=0.05)
+    mech = strip_with_mass("revolute", offset=(0.02, 0.0, 0.0), inertia=(1e-6, 1e-6, 1e-6), g=-9.81,
+                           mass=0.05)
     integ = Integrator(mech, 1e-3, rho_inf=0.8)
     s = integ.initial_state()
     for _ in range(100):
@@ -121,7 +122,8 @@ def test_revolute_joint_keeps_its_axis_and_lets_the_body_swing_about_it():
 
 
 def test_spherical_joint_carries_an_offset_centre_of_mass_like_a_pendulum():
-    mech = strip_with_mass("spherical", offset=(0.0, 0.0, -0.03), inertia=(1e-6, 1e-6, 1e-6), g=-9.81, mass=0.05)
+    mech = strip_with_mass("spherical", offset=(0.0, 0.0, -0.03), inertia=(1e-6, 1e-6, 1e-6), g=-9.81,
+                           mass=0.05)
     integ = Integrator(mech, 1e-3, rho_inf=0.8)
     s = integ.initial_state()
     for _ in range(100):
@@ -209,7 +211,8 @@ def test_cardan_and_euler_parameter_bodies_move_alike():
     case = dataclasses.replace(case, mesh=Mesh(3, 2))
     final = {}
     for kind in ("euler-parameters", "cardan"):
-        c = dataclasses.replace(case, bodies=tuple(dataclasses.replace(b, orientation=kind) for b in case.bodies))
+        c = dataclasses.replace(case,
+                                bodies=tuple(dataclasses.replace(b, orientation=kind) for b in case.bodies))
         mech = Mechanism.from_case(c)
         integ = Integrator(mech, 2e-3, 0.8, tol=1e-10)
         s = integ.initial_state()

@@ -14,7 +14,8 @@ def test_paper_short_writes_every_figure_and_the_report(tmp_path):
     for name, _ in FIGURES:
         assert (out / name).stat().st_size > 10_000, name
     n = json.loads((out / "paper.json").read_text())
-    assert n["E_from_paper_frequency"] == pytest.approx(189e9, rel=2e-3)           # eq. 37: 2.02 Hz <-> 189 GPa
+    assert n["E_from_paper_frequency"] == pytest.approx(189e9,
+                                                        rel=2e-3)           # eq. 37: 2.02 Hz <-> 189 GPa
     assert 2.02 < n["strip_frequency_hz"] < 2.12        # between the beam (ν = 0) and the plate strip (1/(1 − ν²))
     assert n["table_alpha_from_beta"] == pytest.approx([0.17 * 3.0216, 0.85 * 3.0216 * 1183 / 876], rel=1e-4)
     conv = n["convergence"]

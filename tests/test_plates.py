@@ -109,7 +109,8 @@ def test_damping_jacobians_match_finite_differences(model):
     v = np.random.default_rng(1).standard_normal(m.n)
     Q, C = m.damping_force(v)
     step = 1e-6
-    fd = np.array([(m.damping_force(v + step * e, False)[0] - m.damping_force(v - step * e, False)[0]) / (2 * step)
+    fd = np.array([(m.damping_force(v + step * e, False)[0] - m.damping_force(v - step * e,
+                                                                              False)[0]) / (2 * step)
                    for e in np.eye(m.n)]).T
     assert np.abs(C.toarray() - fd).max() < 1e-6 * np.abs(fd).max()
     assert float(Q @ v) > 0                                # it dissipates

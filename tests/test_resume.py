@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,13 +20,14 @@ from ancf.cli import main
 from ancf.resume import case_hash, decode, encode, load
 from ancf.solvers import SimulationError
 
-FREE = open(load_case("free_plate").source).read()
+FREE = Path(load_case("free_plate").source).read_text()
 # A 4 × 1 strip, 500 steps of 2 ms (VTK every 10), without figures: half a second of stepping
 STRIP = (FREE.replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1")
          .replace("points = [[0.4, 0.1]]", "points = [[0.4, 0.1], [0.2, 0.0]]\nplot = false"))
 FULL = STRIP.replace("t_end = 1.0", 't_end = 1.0\nnewton = "full"')
 # 0.2 s with a rigid body (bodies.csv), fields (fields.csv), a row every 2 steps, and figures
-BODY = (STRIP.replace("t_end = 1.0", "t_end = 0.2").replace("plot = false", "every = 2\nfields = [\"velocity\", \"eps11\"]")
+BODY = (STRIP.replace("t_end = 1.0", "t_end = 0.2").replace("plot = false",
+                                                            "every = 2\nfields = [\"velocity\", \"eps11\"]")
         + '\n[[body]]\nmass = 0.01\ninertia = [1e-6, 1e-6, 1e-6]\nattach = [0.4, 0.1]\njoint = "fixed"\n')
 OUTPUTS = ("points.csv", "energies.csv", "plate.pvd")
 
@@ -37,7 +39,7 @@ def write(tmp_path, name, text):
 
 
 def table(path):
-    return np.array(list(csv.reader(open(path)))[1:], dtype=float)
+    return np.array(list(csv.reader(Path(path).read_text().splitlines()))[1:], dtype=float)
 
 
 def summary(out):
@@ -69,7 +71,8 @@ def stopped(tmp_path, text, signum, rows=50):
     """A run in a subprocess, sent `signum` once points.csv has `rows` rows."""
     path = write(tmp_path, "case.toml", text)
     out = tmp_path / "o"
-    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
+    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out),
+                             "--quiet"],
                             stderr=subprocess.PIPE, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     deadline = time.monotonic() + 60
     while not ((out / "points.csv").is_file() and len((out / "points.csv").read_text().splitlines()) > rows):
@@ -117,7 +120,8 @@ def test_a_full_disk_then_resume(tmp_path, reference, capsys):
     path, out = write(tmp_path, "full.toml", FULL), tmp_path / "o"
     done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
                           preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000)),
-                          capture_output=True, text=True, timeout=120, env=dict(os.environ, OMP_NUM_THREADS="1"))
+                          capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, OMP_NUM_THREADS="1"))
     assert done.returncode == 1 and done.stderr.strip().endswith("File too large"), done.stderr
     assert summary(out)["status"] == "failed" and 0 < summary(out)["t"] < 1.0
     lines = (out / "points.csv").read_text().splitlines()
@@ -207,7 +211,8 @@ def test_folders_that_cannot_be_resumed(tmp_path, reference, capsys):
     assert f"{tmp_path / 'empty'} has no checkpoint (state.npz), so there is nothing to resume" in err
     assert "no such folder" in one_line(capsys, 2, ["run", "--resume", str(tmp_path / "nowhere")])
     assert not (tmp_path / "nowhere").exists()
-    assert "leave out --out" in one_line(capsys, 2, ["run", "--resume", str(tmp_path / "empty"), "--out", "x"])
+    assert "leave out --out" in one_line(capsys, 2,
+                                         ["run", "--resume", str(tmp_path / "empty"), "--out", "x"])
     assert "give a CASE" in one_line(capsys, 2, ["run"])
     # a static result has no checkpoint
     assert main(["static", "free_plate", "--out", str(tmp_path / "s"), "--quiet"]) == 0
@@ -222,7 +227,8 @@ def test_a_changed_case_or_folder_is_refused(tmp_path, capsys):
         assert main(["run", str(path), "--out", str(out), "--quiet"]) == 1
     capsys.readouterr()
     before = {name: (out / name).read_bytes() for name in ("points.csv", "state.npz", "summary.json")}
-    changed = write(tmp_path, "changed.toml", BODY.replace("t_end = 0.2", "t_end = 0.06").replace("dt = 2e-3", "dt = 1e-3"))
+    changed = write(tmp_path, "changed.toml",
+                    BODY.replace("t_end = 0.2", "t_end = 0.06").replace("dt = 2e-3", "dt = 1e-3"))
     err = one_line(capsys, 2, ["run", str(changed), "--resume", str(out)])
     assert ("the case given differs from the case the run in" in err and "solver.dt = 0.001 (the run's: 0.002)"
             in err and "solver.t_end = 0.06 (the run's: 0.05)" in err)
@@ -237,7 +243,7 @@ def test_a_changed_case_or_folder_is_refused(tmp_path, capsys):
     assert "does not match its content hash" in one_line(capsys, 2, ["run", "--resume", str(out)])
     record["case"]["solver"]["dt"] = 2e-3
     (out / "case.json").write_text(json.dumps(record))
-    (out / "points.csv").write_text("".join(open(out / "points.csv").readlines()[:3]))
+    (out / "points.csv").write_text("".join(Path(out / "points.csv").read_text().splitlines(keepends=True)[:3]))
     err = one_line(capsys, 2, ["run", "--resume", str(out)])
     assert "points.csv has 2 rows, fewer than the 6 of the checkpoint" in err
 
@@ -249,9 +255,11 @@ def test_the_case_record_is_exact():
         "plate": {"length": 0.4, "width": 0.2, "thickness": 4e-4},
         "material": {"density": 7554, "E11": 1.8e11, "E22": 1.2e11, "G12": 5e10, "nu12": 0.3},
         "boundary": [{"edge": "p1=0", "type": "clamped"}],
-        "load": [{"edge": "p1=a", "force_per_length": [0, 0, -1.0]}, {"point": [0.4, 0.2], "force": [0, 0, -2.0]},
+        "load": [{"edge": "p1=a", "force_per_length": [0, 0, -1.0]},
+                 {"point": [0.4, 0.2], "force": [0, 0, -2.0]},
                  {"pressure": 3.0}],
-        "body": [{"mass": 1, "inertia": [1, 1, 1.5], "attach": [0.1, 0.1], "joint": "revolute", "axis": [0, 0, 2],
+        "body": [{"mass": 1, "inertia": [1, 1, 1.5], "attach": [0.1, 0.1], "joint": "revolute",
+                  "axis": [0, 0, 2],
                   "size": [0.1, 0.1, 0.1 / 3]}],
         "output": {"points": [[0.4, 0.1]], "fields": ["velocity"]}}))
     for case in cases:

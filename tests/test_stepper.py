@@ -91,7 +91,8 @@ def tip_history(system, steps, dt, **kw):
 
 
 @pytest.mark.parametrize("kind,variant", [("plate", "quadratic"), ("plate", "quadratic-mass"),
-                                          ("mechanism", "fixed"), ("mechanism", "revolute"), ("cardan", "fixed")])
+                                          ("mechanism", "fixed"), ("mechanism", "revolute"),
+                                          ("cardan", "fixed")])
 def test_compiled_trajectories_follow_the_python_full_newton_ones(kind, variant):
     # The plate, or the paper's weight on it, released flat: 50 steps of 2 ms, a fall of
     # several centimetres at the tip.

@@ -21,10 +21,9 @@ from ancf.study import case_hash, get_key, metrics, parse_set, set_key, split_va
 from ancf.sweep import prepare, sample_points, sweep
 
 
-
 def short_case(tmp_path, t_end=0.1, name="free_plate"):
     """free_plate over t_end (dt 2 ms), no VTK or plots: a run of a second or less."""
-    text = open(ancf.load_case(name).source).read().replace("t_end = 1.0", f"t_end = {t_end}")
+    text = Path(ancf.load_case(name).source).read_text().replace("t_end = 1.0", f"t_end = {t_end}")
     path = tmp_path / "short.toml"
     path.write_text(text + "vtk_every = 0\nplot = false\n")
     return path
@@ -51,11 +50,13 @@ def test_key_paths_change_the_raw_case():
 
 def test_values_parse_as_toml_and_split_outside_brackets():
     assert split_values("1e9,2,true,hht-alpha,[0.4, 0.1]") == [1e9, 2, True, "hht-alpha", [0.4, 0.1]]
-    assert parse_set("output.points=[[0.4,0.1]],[[0.2,0.1]]") == ("output.points", [[[0.4, 0.1]], [[0.2, 0.1]]])
+    assert parse_set("output.points=[[0.4,0.1]],[[0.2,0.1]]") == ("output.points",
+                                                                  [[[0.4, 0.1]], [[0.2, 0.1]]])
 
 
 @pytest.mark.parametrize("sets, message", [
-    ([("material.E", [1.9e11, -1.0])], "free_plate.toml with material.E = -1.0: [material] E = -1.0: expected a positive number"),
+    ([("material.E", [1.9e11, -1.0])],
+     "free_plate.toml with material.E = -1.0: [material] E = -1.0: expected a positive number"),
     ([("material.EE", [1.0])], "unknown key 'EE' (did you mean 'E'?)"),
     ([("body[0].mass", [1.0])], "key 'body[0].mass': the case has no array [[body]] to index"),
     ([("damping.alpha1", [0.5])], "alpha1 belongs to model 'quadratic', but model = 'none'"),
@@ -72,7 +73,8 @@ def test_a_bad_point_gets_one_message_before_any_run(tmp_path, sets, message):
 
 def test_samples_cover_their_ranges_reproducibly():
     grid = sample_points([("a.x", [1, 2]), ("a.y", [3, 4, 5])])
-    assert len(grid) == 6 and {(p["a.x"], p["a.y"]) for p in grid} == {(x, y) for x in (1, 2) for y in (3, 4, 5)}
+    assert len(grid) == 6 and {(p["a.x"], p["a.y"]) for p in grid} == {(x, y) for x in (1, 2) for y in (3, 4,
+                                                                                                        5)}
     lhs = sample_points([("a.x", [0.0, 1.0]), ("a.n", [2, 9])], "lhs", 7, seed=3)
     assert lhs == sample_points([("a.x", [0.0, 1.0]), ("a.n", [2, 9])], "lhs", 7, seed=3)
     # Latin hypercube: one point in each of the 7 strata of each range
@@ -87,7 +89,7 @@ def test_samples_cover_their_ranges_reproducibly():
 def test_the_hash_is_the_content_not_the_file(tmp_path):
     a = ancf.load_case("free_plate")
     path = tmp_path / "copy.toml"
-    path.write_text(open(a.source).read())
+    path.write_text(Path(a.source).read_text())
     assert case_hash(ancf.load_case(path)) == case_hash(a)
     assert case_hash(variant(read_case_data("free_plate")[0], {"solver.dt": 1e-3})) != case_hash(a)
 
@@ -98,8 +100,10 @@ def test_sweep_on_two_workers_matches_serial_runs_and_records_the_failed_point(t
     path = short_case(tmp_path)
     data, source, title = read_case_data(path)
     keys = ["material.E", "mesh.n1", "solver.max_iter"]
-    points = [{"material.E": E, "mesh.n1": n1, "solver.max_iter": 30} for E in (1.5e11, 1.9e11, 2.3e11) for n1 in (2, 3)]
-    points.insert(4, {"material.E": 1.9e11, "mesh.n1": 2, "solver.max_iter": 1})   # Newton cannot converge in 1
+    points = [{"material.E": E, "mesh.n1": n1, "solver.max_iter": 30} for E in (1.5e11, 1.9e11,
+                                                                                2.3e11) for n1 in (2, 3)]
+    points.insert(4,
+                  {"material.E": 1.9e11, "mesh.n1": 2, "solver.max_iter": 1})   # Newton cannot converge in 1
     cases = [variant(data, p, source, title) for p in points]
     sets = [(k, sorted({p[k] for p in points})) for k in keys]
     out = tmp_path / "sweep"
@@ -168,7 +172,8 @@ def test_a_sweep_on_a_dask_scheduler_and_two_workers_started_by_hand(tmp_path):
     address = f"tcp://127.0.0.1:{port}"
     env = dict(os.environ, OMP_NUM_THREADS="1")
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env}
-    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)]
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], **quiet)]
     try:
         for _ in range(2):
             procs.append(subprocess.Popen([dask, "worker", address, "--nthreads", "1", "--host", "127.0.0.1",
