@@ -13,7 +13,8 @@ import tomllib
 
 from ancf import resume
 from ancf.case import load_case, parse_case
-from ancf.commands import simulate, system_of
+from ancf.commands import simulate
+from ancf.system import system_of
 
 text = (Path(load_case("free_plate").source).read_text().replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1")
         .replace("t_end = 1.0", "t_end = 10.0"))

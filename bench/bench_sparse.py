@@ -39,9 +39,9 @@ def newton_matrix_of(case_name, n1, n2):
     import dataclasses
 
     from ancf.case import Damping, Mesh, load_case
-    from ancf.commands import system_of
     from ancf.dynamic import coefficients
     from ancf.solvers import newton_matrix
+    from ancf.system import system_of
     case = load_case(case_name)
     case = dataclasses.replace(case, mesh=Mesh(n1, n2), damping=Damping())
     model = system_of(case)

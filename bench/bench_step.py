@@ -20,9 +20,9 @@ import time
 from threadpoolctl import threadpool_info
 
 from ancf.case import Damping, Mesh, load_case
-from ancf.commands import system_of
 from ancf.dynamic import Integrator
 from ancf.solvers import single_thread_blas
+from ancf.system import system_of
 
 
 def measure(case_name, n1, n2, newton, steps, compiled=True):

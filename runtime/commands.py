@@ -6,20 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ancf import system
 from ancf.dynamic import Integrator, StepControl
 from ancf.guard import Interrupted, describe, signal_name, step_signals
-from ancf.model import PlateModel
 from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
-
-
-def system_of(case):
-    """The plate, or the plate with its rigid bodies and joints."""
-    from ancf import budget
-    from ancf.multibody import Mechanism
-    budget.check(case)     # again: --mesh and dataclasses.replace bypass parse_case
-    plate = PlateModel.from_case(case)
-    return Mechanism.from_case(case, plate) if case.bodies else plate
 
 
 def _base_summary(case, command):
@@ -47,7 +38,7 @@ def static(case, out="out", progress=True):
 
 
 def _static(case, out, progress):
-    model = system_of(case)
+    model = system.system_of(case)
     s = case.solver
     t0 = time.perf_counter()
     log = print if progress else None
@@ -58,7 +49,8 @@ def _static(case, out, progress):
     summary.update(status="ok", points=point_records(model, case.output.points, x),
                    bodies=body_records(model, result.u),
                    load_steps=result.load_steps, iterations=result.iterations,
-                   wall_time_s=time.perf_counter() - t0, strain_energy=model.strain_energy(result.u))
+                   wall_time_s=time.perf_counter() - t0,
+                   strain_energy=model.energies(result.u, np.zeros(model.n))["strain"])
     if case.output.vtk_every:
         series = VTKSeries(out, model)
         series.write(1.0, x, q=result.u)
@@ -74,7 +66,7 @@ def modes(case, out="out", progress=True):
 
 
 def _modes(case, out, progress):
-    model = system_of(case)
+    model = system.system_of(case)
     t0 = time.perf_counter()
     u, lam = None, None
     if case.modes.about == "static":
@@ -90,7 +82,7 @@ def _modes(case, out, progress):
                    frequencies_hz=result.frequencies_hz.tolist(), wall_time_s=time.perf_counter() - t0)
     if case.output.vtk_every:
         series = VTKSeries(out, model)
-        plate = getattr(model, "plate", model)
+        plate = model.plate
         for shape in result.shapes:
             mode = np.zeros(plate.mesh.n_dof)
             mode[plate.free] = shape[:plate.n]
@@ -238,7 +230,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
 def run(case, out="out", progress=True, start=None):
     """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG,
     and what `ancf run --resume` needs (ancf.resume). start: a checkpoint in `out` to go on from."""
-    model = system_of(case)
+    model = system.system_of(case)
     o = case.output
     summary = _base_summary(case, "run")
     if start is not None:

@@ -68,7 +68,7 @@ class FieldSampler:
 
     def __init__(self, model, points):
         self.model = model
-        plate = getattr(model, "plate", model)
+        plate = model.plate
         self.n = len(points)
         self.h, self.law = plate.h, tuple(float(d) for d in plate.rigidities)
         self.P = plate.point_matrix(points)
@@ -102,7 +102,7 @@ class FieldSampler:
 def body_frames(model, q):
     """[(origin = centre of mass, A with the body axes as columns, size or None)] of the
     model's rigid bodies at coordinates q (none for a bare plate)."""
-    bodies = getattr(model, "bodies", None)
+    bodies = model.bodies
     if not bodies:
         return []
     return list(zip(model.body_positions(q), model.body_rotations(q), [b.size for b in bodies]))

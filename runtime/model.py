@@ -12,6 +12,7 @@ import scipy.sparse as sps
 from ancf.assembly import Assembler
 from ancf.element import PlateElement, gauss_rule, rigidities, shape_functions
 from ancf.mesh import NODAL, PlateMesh
+from ancf.system import Residual
 
 BOUNDARY_TYPES = ("clamped", "simply-supported")
 NEWTON_GAUSS = 4        # Gauss points per direction of modified Newton's matrix (at most)
@@ -20,18 +21,6 @@ DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
 # everything; a simply supported one fixes r and the slope along the edge.
 FIXED_TYPES = {"clamped": {"p1": (0, 1, 2, 3), "p2": (0, 1, 2, 3)},
                "simply-supported": {"p1": (0, 2), "p2": (0, 1)}}
-
-
-@dataclass
-class Residual:
-    """What a system gives the integrator at one Newton iterate."""
-    r: np.ndarray            # M q̈ + f(q, v) + Φ_qᵀ λ
-    phi: np.ndarray          # constraint values Φ(q)
-    A: object                # β′ M + γ′ C + K (+ constraint Hessian term), sparse, or None
-    J: object                # Φ_q, sparse, or None when there are no constraints
-    scale: float             # force scale of this iterate: max(|F|, |Q|, |M q̈|)
-    power: float             # damping power Q_dᵀ v
-    external: float = 0.0    # |applied loads|: a scale that does not depend on the iterate
 
 
 @dataclass(frozen=True)
@@ -200,6 +189,18 @@ class PlateModel:
 
     # ------------------------------------------------------------------ as a dynamic system
     m = 0                     # no constraints: boundary conditions are eliminated
+    bodies = ()               # no rigid bodies
+
+    @property
+    def plate(self):
+        """The system's plate: itself (ancf.system.System)."""
+        return self
+
+    def body_positions(self, q):
+        return np.zeros((0, 3))
+
+    def body_rotations(self, q):
+        return np.zeros((0, 3, 3))
 
     @property
     def length(self):
@@ -212,8 +213,8 @@ class PlateModel:
     def q0(self):
         return self.u0()
 
-    def residual(self, u, v, acc, lam, bp, gp, tangent=True, load=1.0):
-        """Residual of M q̈ + Q_e(u) + Q_d(v) − load·F and its Newton matrix β′M + γ′C + K."""
+    def residual(self, u, v, acc, lam, beta_prime, gamma_prime, tangent=True, load=1.0):
+        """M q̈ + Q_e(u) + Q_d(v) − load·F and its Newton matrix β′M + γ′C + K (ancf.system)."""
         if tangent:
             Q, K = self.internal_force_tangent(u)
         else:
@@ -223,9 +224,9 @@ class PlateModel:
         A = None
         if tangent:
             # M, C and K come from one assembler, so they share one CSR pattern: add values.
-            data = K.data + bp * self.M.data
+            data = K.data + beta_prime * self.M.data
             if C is not None:
-                data += gp * C.data
+                data += gamma_prime * C.data
             A = sps.csr_matrix((data, K.indices, K.indptr), shape=K.shape)
         F = load * self.F
         external = float(np.linalg.norm(F))

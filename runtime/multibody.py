@@ -14,7 +14,7 @@ import scipy.sparse as sps
 
 from ancf.element import shape_functions
 from ancf.generated import multibody_kernels as mk
-from ancf.model import Residual
+from ancf.system import Residual
 
 # Rows of the generated joint kernel each joint uses: plate-frame closure 0-2, orientation
 # 3-5, revolute pair 6-7, body-frame closure 8-10.
@@ -220,7 +220,7 @@ class Mechanism:
         J = sps.csr_matrix((np.concatenate(Jv), self._J_pattern), shape=(self.m, self.n))
         return phi, J, (np.concatenate(Hv) if hessian else None)
 
-    def _bodies(self, q, v, acc, bp, gp, tangent, load=1.0):
+    def _bodies(self, q, v, acc, beta_prime, gamma_prime, tangent, load=1.0):
         """Body residual rows (Newton–Euler) and their Newton block values."""
         r = np.zeros(self.n)
         values = []
@@ -232,12 +232,14 @@ class Mechanism:
             o.inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
             r[ps] = F
             if tangent:
-                values += [np.full(3, bp * b.mass), (Fq + gp * Fv + bp * Fa).ravel()]
+                values += [np.full(3, beta_prime * b.mass), (Fq + gamma_prime * Fv + beta_prime * Fa).ravel()]
         return r, (np.concatenate(values) if values else np.zeros(0))
 
-    def residual(self, q, v, acc, lam, bp, gp, tangent=True, load=1.0):
-        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, bp, gp, tangent, load)
-        r, body_values = self._bodies(q, v, acc, bp, gp, tangent, load)
+    def residual(self, q, v, acc, lam, beta_prime, gamma_prime, tangent=True, load=1.0):
+        """The plate's rows, the bodies' Newton–Euler rows and Φ_qᵀ λ (ancf.system)."""
+        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, beta_prime, gamma_prime,
+                                    tangent, load)
+        r, body_values = self._bodies(q, v, acc, beta_prime, gamma_prime, tangent, load)
         phi, J, H = self.constraints(q, lam, hessian=tangent)
         r[:self.np] += plate.r
         r += J.T @ lam
@@ -320,17 +322,3 @@ class Mechanism:
             e["kinetic"] += 0.5 * b.mass * float(v[rs] @ v[rs]) + rot
             e["external"] -= b.mass * float(g @ (q[rs] - np.asarray(b.position)))
         return e
-
-    # ------------------------------------------------------------------ output helpers
-    @property
-    def x0(self):
-        return self.plate.x0
-
-    def point_matrix(self, points, order=(0, 0)):
-        return self.plate.point_matrix(points, order)
-
-    def surface_grid(self, per_element=4):
-        return self.plate.surface_grid(per_element)
-
-    def strain_energy(self, q):
-        return self.plate.strain_energy(q[:self.np])

@@ -16,9 +16,9 @@ from ancf.fields import FieldSampler, body_frames, body_mesh, columns, velocity_
 
 def point_records(model, points, x):
     """The summary's "points": material point, position and displacement."""
-    P = model.point_matrix(points)
+    P = model.plate.point_matrix(points)
     pos = (P @ x).reshape(-1, 3)
-    ref = (P @ model.x0).reshape(-1, 3)
+    ref = (P @ model.plate.x0).reshape(-1, 3)
     return [{"p": [float(p1), float(p2)], "position": pos[i].tolist(),
              "displacement": (pos[i] - ref[i]).tolist()}
             for i, (p1, p2) in enumerate(points)]
@@ -26,7 +26,7 @@ def point_records(model, points, x):
 
 def body_records(model, q):
     """The summary's "bodies": centre of mass and its displacement (none for a bare plate)."""
-    if not getattr(model, "bodies", None):
+    if not model.bodies:
         return []
     pos = model.body_positions(q)
     return [{"mass": b.mass, "joint": b.joint, "attach": list(b.attach), "position": pos[k].tolist(),
@@ -84,7 +84,7 @@ class VTKSeries:
         self.dir = Path(out) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.model = model
-        points, self.quads = model.surface_grid(per_element)
+        points, self.quads = model.plate.surface_grid(per_element)
         self.fields = FieldSampler(model, points)
         self.P = self.fields.P
         self.frames, self._rows, self._written = [], [], -float("inf")
@@ -141,8 +141,8 @@ class Recorder:
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.model, self.points = model, [tuple(p) for p in points]
-        self.P = model.point_matrix(self.points)
-        self.ref = (self.P @ model.x0).reshape(-1, 3)
+        self.P = model.plate.point_matrix(self.points)
+        self.ref = (self.P @ model.plate.x0).reshape(-1, 3)
         self.times, self.positions = [], []
         if append:      # the rows so far, for the figures
             rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
@@ -160,7 +160,7 @@ class Recorder:
             self._ff, self._field_rows = self._open("fields.csv", ["t"] + [
                 f"{c}_{i + 1}" for i in range(len(self.points)) for f in self.fields for c in columns(f)],
                 append)
-        self._bodies = bool(getattr(model, "bodies", None))
+        self._bodies = bool(model.bodies)
         if self._bodies:
             self._bf, self._body_rows = self._open("bodies.csv", ["t"] + [
                 f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"], append)

@@ -229,7 +229,7 @@ def reopen(out, start, model, points, vtk_every, fields):
     if start.state.u.shape != (model.n,):
         raise ResumeError(f"the checkpoint in {out} has {start.state.u.size} coordinates, the case's model "
                           f"{model.n}: run the case again")
-    names = ["points.csv", "energies.csv"] + ["bodies.csv"] * bool(getattr(model, "bodies", None)) \
+    names = ["points.csv", "energies.csv"] + ["bodies.csv"] * bool(model.bodies) \
         + ["fields.csv"] * bool(fields)
     ends = {name: _end_of_rows(out / name, start.rows, start.row_t if name == "points.csv" else None)
             for name in names}

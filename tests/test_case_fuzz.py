@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from ancf import case as case_module
 from ancf.case import CaseError, bundled_cases, load_case, parse_case
-from ancf.commands import system_of
+from ancf.system import system_of
 
 BASES = {name: tomllib.loads(Path(load_case(name).source).read_text()) for name, _ in bundled_cases()}
 KEYS = sorted({k for d in BASES.values() for table in d.values() if isinstance(table, dict) for k in table}

@@ -96,8 +96,8 @@ def test_interrupt_outside_the_steps_still_leaves_a_summary(tmp_path, monkeypatc
 
 
 def test_unusable_output_folders_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
-    import ancf.commands
-    monkeypatch.setattr(ancf.commands, "system_of", lambda case: pytest.fail("solved before checking --out"))
+    import ancf.system
+    monkeypatch.setattr(ancf.system, "system_of", lambda case: pytest.fail("solved before checking --out"))
     afile = tmp_path / "afile"
     afile.write_text("x")
     for out, message in ((afile, f"output folder {afile} is a file, not a folder"),

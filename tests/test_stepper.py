@@ -80,7 +80,7 @@ def test_every_storage_gives_the_same_steps(storage):
 
 def tip_history(system, steps, dt, **kw):
     integ = Integrator(system, dt, 0.8, **kw)
-    P = system.point_matrix([(0.4, 0.1)])
+    P = system.plate.point_matrix([(0.4, 0.1)])
     s = integ.initial_state()
     z = []
     with single_thread_blas():
