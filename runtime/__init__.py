@@ -11,13 +11,13 @@ The Python API does everything the command line does:
 """
 __version__ = "0.1.0"
 
-from ancf.case import CaseError, bundled_cases, load_case, parse_case  # noqa: E402
+from ancf.case import CaseError, Damping, bundled_cases, load_case, parse_case  # noqa: E402
 from ancf.commands import modes, run, simulate, static  # noqa: E402
 from ancf.dynamic import Integrator  # noqa: E402
 from ancf.element import PlateElement  # noqa: E402
-from ancf.model import DampingModel, PlateModel  # noqa: E402
+from ancf.model import PlateModel  # noqa: E402
 from ancf.solvers import SimulationError, natural_modes, solve_static  # noqa: E402
 
-__all__ = ["CaseError", "DampingModel", "Integrator", "PlateElement", "PlateModel", "SimulationError",
+__all__ = ["CaseError", "Damping", "Integrator", "PlateElement", "PlateModel", "SimulationError",
            "bundled_cases", "load_case", "modes", "natural_modes", "parse_case", "run", "simulate",
            "solve_static", "static"]

@@ -23,6 +23,13 @@ from typing import Any, Mapping, Optional, Union
 import numpy as np
 import tomllib
 
+# The allowed values of each concept, from the module that implements it.
+from ancf.damping import DAMPING_MODELS, DAMPING_PARAMS
+from ancf.dynamic import METHODS, NEWTON
+from ancf.mesh import EDGES
+from ancf.model import BOUNDARY_TYPES
+from ancf.multibody import JOINTS, ORIENTATIONS
+
 __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
     "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output",
@@ -33,15 +40,6 @@ __all__ = [
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 
-EDGES = ("p1=0", "p1=a", "p2=0", "p2=b")
-BOUNDARY_TYPES = ("clamped", "simply-supported")
-JOINTS = ("fixed", "spherical", "revolute")
-ORIENTATIONS = ("euler-parameters", "cardan")
-DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
-DAMPING_PARAMS = {"none": (), "mass-proportional": ("alpha",),
-                  "quadratic": ("alpha1", "alpha2"), "quadratic-mass": ("beta1", "beta2")}
-METHODS = ("generalized-alpha", "hht-alpha")
-NEWTON = ("full", "modified")
 MODES_ABOUT = ("undeformed", "static")
 DEFAULT_GRAVITY: Vec3 = (0.0, 0.0, -9.81)
 

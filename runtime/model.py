@@ -4,38 +4,27 @@ Solvers see only the unknowns u (the coordinates no boundary condition fixes): t
 matrix, the external force, and the internal and damping forces with their Jacobians, all
 assembled into sparse matrices over one pattern.
 """
-from dataclasses import dataclass
-
 import numpy as np
 import scipy.sparse as sps
 
+from ancf import damping as damping_model
 from ancf.assembly import Assembler
 from ancf.element import PlateElement, gauss_rule, rigidities, shape_functions
 from ancf.mesh import NODAL, PlateMesh
 from ancf.system import Residual
 
-BOUNDARY_TYPES = ("clamped", "simply-supported")
 NEWTON_GAUSS = 4        # Gauss points per direction of modified Newton's matrix (at most)
-DAMPING_MODELS = ("none", "mass-proportional", "quadratic", "quadratic-mass")
 # Nodal types fixed by each condition, in [r, r_,1, r_,2, r_,12]: a clamped edge fixes
 # everything; a simply supported one fixes r and the slope along the edge.
 FIXED_TYPES = {"clamped": {"p1": (0, 1, 2, 3), "p2": (0, 1, 2, 3)},
                "simply-supported": {"p1": (0, 2), "p2": (0, 1)}}
-
-
-@dataclass(frozen=True)
-class DampingModel:
-    model: str = "none"
-    alpha: float = 0.0
-    alpha1: float = 0.0
-    alpha2: float = 0.0
-    beta1: float = 0.0
-    beta2: float = 0.0
+BOUNDARY_TYPES = tuple(FIXED_TYPES)
 
 
 class PlateModel:
-    """An a × b × h plate on an n1 × n2 mesh; `boundaries` is [(edge, type)], loads are
-    dicts {"edge", "force_per_length"} | {"point", "force"} | {"pressure"}."""
+    """An a × b × h plate on an n1 × n2 mesh; `boundaries` is [(edge, type)], `loads` the
+    case's records (ancf.case.EdgeLoad, PointLoad, PressureLoad), `damping` its
+    ancf.case.Damping (default: none)."""
 
     def __init__(self, a, b, h, n1, n2, density, E11, E22=None, G12=None, nu12=0.3, *,
                  boundaries=(), gravity=(0.0, 0.0, -9.81), loads=(), damping=None, gauss=5):
@@ -66,31 +55,21 @@ class PlateModel:
         self.gravity = np.asarray(gravity, dtype=float)
         self.loads = tuple(loads)
         self.F = self._external_force()
-        self.damping = damping or DampingModel()
-        if self.damping.model not in DAMPING_MODELS:
-            raise ValueError(f"damping model {self.damping.model!r}: expected one of "
-                             f"{', '.join(DAMPING_MODELS)}")
-        self._sbar = np.kron(self.element.load(), np.eye(3))      # (3, 48)
+        if damping is None:
+            from ancf.case import Damping
+            damping = Damping()
+        self.damping = damping
+        self.damping_force = damping_model.DampingForces(damping, self)
         self._buffers = (np.empty((ne, 48)), np.empty((ne, 48, 48)))
 
     @classmethod
     def from_case(cls, case):
         """The model of a validated case (ancf.case.Case)."""
         p, m = case.plate, case.material
-        loads = []
-        for load in case.loads:
-            if load.kind == "edge":
-                loads.append({"edge": load.edge, "force_per_length": load.force_per_length})
-            elif load.kind == "point":
-                loads.append({"point": load.point, "force": load.force})
-            else:
-                loads.append({"pressure": load.pressure})
-        d = case.damping
         return cls(p.length, p.width, p.thickness, case.mesh.n1, case.mesh.n2, m.density,
                    m.E11, m.E22, m.G12, m.nu12,
                    boundaries=[(bc.edge, bc.type) for bc in case.boundaries],
-                   gravity=case.gravity, loads=loads, gauss=case.solver.gauss,
-                   damping=DampingModel(d.model, d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2))
+                   gravity=case.gravity, loads=case.loads, gauss=case.solver.gauss, damping=case.damping)
 
     # ------------------------------------------------------------------ coordinates
     @property
@@ -113,20 +92,19 @@ class PlateModel:
     def _external_force(self):
         """Dead loads: gravity μg, pressure, edge line loads and point forces (global)."""
         mesh, ne = self.mesh, self.mesh.n_elements
-        F = np.zeros(self.mesh.n_dof)
-        area = np.zeros(3)
-        area += self.mu * self.gravity
+        F = np.zeros(mesh.n_dof)
+        area = self.mu * self.gravity
         for load in self.loads:
-            if "pressure" in load:
-                area += np.array([0.0, 0.0, -float(load["pressure"])])
-        np.add.at(F, self.mesh.dofs, np.broadcast_to(self.element.gravity(1.0, area), (ne, 48)))
+            if load.kind == "pressure":
+                area = area + np.array([0.0, 0.0, -float(load.pressure)])
+        np.add.at(F, mesh.dofs, np.broadcast_to(self.element.gravity(1.0, area), (ne, 48)))
         for load in self.loads:
-            if "edge" in load:
-                F += self._edge_load(load["edge"], np.asarray(load["force_per_length"], float))
-            elif "point" in load:
-                e, l1, l2 = mesh.locate(*load["point"])
+            if load.kind == "edge":
+                F += self._edge_load(load.edge, np.asarray(load.force_per_length, float))
+            elif load.kind == "point":
+                e, l1, l2 = mesh.locate(*load.point)
                 S = shape_functions(l1, l2, mesh.da, mesh.db)
-                np.add.at(F, mesh.dofs[e], np.kron(S, np.asarray(load["force"], float)))
+                np.add.at(F, mesh.dofs[e], np.kron(S, np.asarray(load.force, float)))
         return F[self.free]
 
     def _edge_load(self, edge, f):
@@ -156,37 +134,6 @@ class PlateModel:
     def strain_energy(self, u):
         return float(self.element.energy(self._elements(u)).sum())
 
-    def damping_force(self, v, jacobian=True):
-        """Q_d(v) and ∂Q_d/∂v (DESIGN.md section 2, damping (a)-(c)); v is the velocity of u."""
-        d = self.damping
-        if d.model == "none":
-            return np.zeros(self.n), None
-        if d.model == "mass-proportional":
-            return d.alpha * (self.M @ v), (d.alpha * self.M if jacobian else None)
-        vfull = np.zeros(self.mesh.n_dof)
-        vfull[self.free] = v
-        ve = vfull[self.mesh.dofs]                                  # (ne, 48)
-        area = self.mesh.da * self.mesh.db
-        vc = ve @ self._sbar.T / area                               # mean velocity (ne, 3)
-        speed = np.linalg.norm(vc, axis=1)
-        unit = np.divide(vc, speed[:, None], out=np.zeros_like(vc), where=speed[:, None] > 0)
-        if d.model == "quadratic":
-            f = (d.alpha1 + d.alpha2 * speed)[:, None] * vc
-            Q = f @ self._sbar
-            if not jacobian:
-                return self.assembler.vector(Q), None
-            dfdv = ((d.alpha1 + d.alpha2 * speed)[:, None, None] * np.eye(3)
-                    + d.alpha2 * speed[:, None, None] * unit[:, :, None] * unit[:, None, :])
-            J = (self._sbar.T @ dfdv @ self._sbar) / area
-        else:
-            Mv = ve @ self.element_mass                             # symmetric mass
-            Q = (d.beta1 + d.beta2 * speed)[:, None] * Mv
-            if not jacobian:
-                return self.assembler.vector(Q), None
-            J = ((d.beta1 + d.beta2 * speed)[:, None, None] * self.element_mass
-                 + d.beta2 * Mv[:, :, None] * (unit @ self._sbar)[:, None, :] / area)
-        return self.assembler.vector(Q), self.assembler.matrix(J)
-
     # ------------------------------------------------------------------ as a dynamic system
     m = 0                     # no constraints: boundary conditions are eliminated
     bodies = ()               # no rigid bodies
@@ -208,7 +155,7 @@ class PlateModel:
 
     @property
     def symmetric(self):
-        return self.damping.model != "quadratic-mass"
+        return damping_model.symmetric(self.damping)
 
     def q0(self):
         return self.u0()
@@ -257,8 +204,7 @@ class PlateModel:
                 "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F),
                 "u0": self.u0(),
                 "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
-                "damping": DAMPING_MODELS.index(d.model),
-                "damping_coefficients": (d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2),
+                "damping": damping_model.code(d), "damping_coefficients": damping_model.coefficients(d),
                 "storage": StorageMap(self.assembler, dofs, self.reduced, storage,
                                       DirectSolver(symmetric=self.symmetric).factorize),
                 "tangent_rule": self.newton_rule(),

@@ -19,6 +19,7 @@ from ancf.system import Residual
 # Rows of the generated joint kernel each joint uses: plate-frame closure 0-2, orientation
 # 3-5, revolute pair 6-7, body-frame closure 8-10.
 JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (8, 9, 10), "revolute": (8, 9, 10, 6, 7)}
+JOINTS = tuple(JOINT_ROWS)
 
 
 @dataclass(frozen=True)

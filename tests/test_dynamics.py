@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 from signals import period
 
+from ancf.case import Damping
 from ancf.dynamic import Integrator, coefficients
-from ancf.model import DampingModel, PlateModel
+from ancf.model import PlateModel
 from ancf.solvers import natural_modes
 
 
@@ -54,7 +55,7 @@ def test_numerical_damping_dissipates_high_frequencies_only(method, rho):
 
 
 def test_air_drag_energy_balance():
-    d = DampingModel("quadratic", alpha1=0.53, alpha2=3.61)
+    d = Damping("quadratic", alpha1=0.53, alpha2=3.61)
     m = strip(g=-9.81, damping=d)
     _, _, z, energy = integrate(m, 2e-3, 300, rho_inf=1.0, tol=1e-10)
     dissipated = energy[-1]["dissipated"]

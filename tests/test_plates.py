@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from ancf.model import DampingModel, PlateModel
+from ancf.case import Damping, EdgeLoad, PointLoad, PressureLoad
+from ancf.model import PlateModel
 from ancf.solvers import natural_modes, solve_static
 
 E, NU, H, RHO = 2.1e11, 0.3, 0.01, 7800
@@ -13,7 +14,7 @@ ALL_EDGES = ("p1=0", "p1=a", "p2=0", "p2=b")
 def centre_deflection(bc, n, q=1.0, a=1.0):
     """Linear regime: w ≈ 2e-7 m on a 10 mm plate."""
     m = PlateModel(a, a, H, n, n, RHO, E, nu12=NU, boundaries=[(e, bc) for e in ALL_EDGES],
-                   gravity=(0, 0, 0), loads=[{"pressure": q}])
+                   gravity=(0, 0, 0), loads=[PressureLoad(q)])
     x = m.full(solve_static(m, load_steps=1).u)
     return -(m.point_matrix([(a / 2, a / 2)]) @ x)[2] / (q * a**4 / D)
 
@@ -64,7 +65,7 @@ def test_cantilever_strip_under_a_tip_load_follows_the_elastica():
     L, b, h, E_s = 1.0, 0.1, 0.01, 1e9
     P = E_s * b * h**3 / 12 / L**2                       # P L² / EI = 1
     m = PlateModel(L, b, h, 8, 1, 1000, E_s, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                   gravity=(0, 0, 0), loads=[{"edge": "p1=a", "force_per_length": (0, 0, -P / b)}])
+                   gravity=(0, 0, 0), loads=[EdgeLoad("p1=a", (0, 0, -P / b))])
     tip = (m.point_matrix([(L, b / 2)]) @ m.full(solve_static(m, load_steps=5).u))
     assert abs(-tip[2] / L / 0.3017 - 1) < 0.005          # Bisshopp–Drucker
     assert abs((L - tip[0]) / L / 0.0564 - 1) < 0.005
@@ -75,7 +76,7 @@ def test_static_step_cutting_reaches_a_deflection_of_the_plates_length():
     L, b, h, E_s = 1.0, 0.1, 0.01, 1e9
     P = 10 * E_s * b * h**3 / 12 / L**2                   # P L² / EI = 10: tip drop ≈ 0.81 L
     m = PlateModel(L, b, h, 8, 1, 1000, E_s, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                   gravity=(0, 0, 0), loads=[{"edge": "p1=a", "force_per_length": (0, 0, -P / b)}])
+                   gravity=(0, 0, 0), loads=[EdgeLoad("p1=a", (0, 0, -P / b))])
     result = solve_static(m, load_steps=1, max_iter=12)
     tip = m.point_matrix([(L, b / 2)]) @ m.full(result.u)
     assert result.load_steps > 1
@@ -84,8 +85,8 @@ def test_static_step_cutting_reaches_a_deflection_of_the_plates_length():
 
 def test_loads_sum_to_the_applied_resultant():
     m = PlateModel(0.4, 0.2, 4e-4, 3, 2, 7554, 189e9, nu12=0.3, gravity=(0, 0, -9.81),
-                   loads=[{"edge": "p2=b", "force_per_length": (1.0, 0, 0)},
-                          {"point": (0.13, 0.07), "force": (0, 2.0, 0)}, {"pressure": 5.0}])
+                   loads=[EdgeLoad("p2=b", (1.0, 0, 0)),
+                          PointLoad((0.13, 0.07), (0, 2.0, 0)), PressureLoad(5.0)])
     values = np.flatnonzero((m.free % 12) < 3)             # free plate: every coordinate is free
     total = np.array([m.F[values[values % 3 == c]].sum() for c in range(3)])
     mass = 7554 * 0.4 * 0.2 * 4e-4
@@ -104,7 +105,7 @@ def test_orthotropic_plate_bends_by_its_stiffer_direction():
 
 @pytest.mark.parametrize("model", ["quadratic", "quadratic-mass", "mass-proportional"])
 def test_damping_jacobians_match_finite_differences(model):
-    d = DampingModel(model, alpha=0.3, alpha1=0.53, alpha2=3.61, beta1=0.17, beta2=0.85)
+    d = Damping(model, alpha=0.3, alpha1=0.53, alpha2=3.61, beta1=0.17, beta2=0.85)
     m = PlateModel(0.4, 0.2, 4e-4, 3, 2, 7554, 189e9, nu12=0.3, boundaries=[("p1=0", "clamped")], damping=d)
     v = np.random.default_rng(1).standard_normal(m.n)
     Q, C = m.damping_force(v)

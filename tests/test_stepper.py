@@ -2,17 +2,18 @@
 import numpy as np
 import pytest
 
+from ancf.case import Damping
 from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
-from ancf.model import DampingModel, PlateModel
+from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
 from ancf.solvers import newton_matrix, single_thread_blas
 from ancf.stepper import Stepper
 
 rng = np.random.default_rng(5)
-DAMPING = {"none": DampingModel(), "mass-proportional": DampingModel("mass-proportional", alpha=2.0),
-           "quadratic": DampingModel("quadratic", alpha1=0.53, alpha2=3.61),
-           "quadratic-mass": DampingModel("quadratic-mass", beta1=0.17, beta2=0.85)}
+DAMPING = {"none": Damping(), "mass-proportional": Damping("mass-proportional", alpha=2.0),
+           "quadratic": Damping("quadratic", alpha1=0.53, alpha2=3.61),
+           "quadratic-mass": Damping("quadratic-mass", beta1=0.17, beta2=0.85)}
 
 
 def plate(damping="none", n1=4, n2=2, g=-9.81):
