@@ -196,6 +196,7 @@ def plate_spec(options=None, workers=1):
         "kernels": {k["name"]: k for k in groups["kernels"]},
         "multibody": {name: multibody[name] for name in order["multibody"]},
         "orientations": [{"kind": kind, "suffix": sfx, "n": n} for kind, (sfx, n) in ORIENTATIONS.items()],
+        "joints": {kind: list(rows) for kind, rows in rigid.JOINT_ROW_GROUPS.items()},
         # Exact rationals of the damping model's auxiliary problem (sect. 4.1).
         "constants": {"mass_coefficient": _fraction(damping.mass_coefficient()),
                       "cubic_coefficient": _fraction(damping.cubic_coefficient()),

@@ -73,6 +73,11 @@ def plate_frame(t1, t2):
     return sp.Matrix.hstack(a, b, a.cross(b))
 
 
+# The rows of joint_constraints each joint uses: plate-frame closure 0-2, orientation 3-5,
+# revolute pair 6-7, body-frame closure 8-10.
+JOINT_ROW_GROUPS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (8, 9, 10), "revolute": (8, 9, 10, 6, 7)}
+
+
 def joint_constraints(ri, t1, t2, rj, Aj, offset, c1, c2, axis):
     """The eleven joint rows: closure in the plate frame f1 (3), orientation f2 (3, eq. 27),
     the revolute pair (2), and closure in the body frame (3).

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 2f2d354c81fa9a99335cfea94b057d37f69b7cd52cbb45a905a2137172652218
+# inputs: sha256 fc22079210ddc5b44c36b685fc8abd4c61fd745589b03b2ff6bfdb82bbbd05a6
 # operations: body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.
@@ -14,6 +14,10 @@ from cpython.pycapsule cimport PyCapsule_New
 from libc.math cimport cos, sin, sqrt
 
 JOINT_ROWS = 11
+# The rows of the joint kernel each joint uses, and the coordinates of each orientation.
+JOINT_ROW_GROUPS = { "fixed": (0, 1, 2, 3, 4, 5,), "spherical": (8, 9, 10,), "revolute": (8, 9, 10, 6, 7,) }
+JOINTS = tuple(JOINT_ROW_GROUPS)
+ORIENTATION_SIZES = { "euler-parameters": 4, "cardan": 3 }
 OPERATIONS = { "body_inertia": 836, "body_frame": 78, "joint": 2040, "body_inertia_cardan": 2701, "body_frame_cardan": 104, "joint_cardan": 2137 }
 cdef inline void _body_inertia(const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa) noexcept nogil:
     # euler-parameters: F = d/dt ∂T/∂q̇ − ∂T/∂q and ∂F/∂q, ∂F/∂q̇, ∂F/∂q̈ (4×4 each); 836 operations after CSE

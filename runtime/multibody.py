@@ -16,10 +16,7 @@ from ancf.element import shape_functions
 from ancf.generated import multibody_kernels as mk
 from ancf.system import Residual
 
-# Rows of the generated joint kernel each joint uses: plate-frame closure 0-2, orientation
-# 3-5, revolute pair 6-7, body-frame closure 8-10.
-JOINT_ROWS = {"fixed": (0, 1, 2, 3, 4, 5), "spherical": (8, 9, 10), "revolute": (8, 9, 10, 6, 7)}
-JOINTS = tuple(JOINT_ROWS)
+JOINTS = mk.JOINTS      # the joints the derivation provides (mk.JOINT_ROW_GROUPS: their rows)
 
 
 @dataclass(frozen=True)
@@ -34,12 +31,15 @@ class Orientation:
     joint_many: object
 
 
-ORIENTATIONS = {
-    "euler-parameters": Orientation(4, (1.0, 0.0, 0.0, 0.0), True, mk.body_inertia, mk.body_frame,
-                                    mk.joint_many),
-    "cardan": Orientation(3, (0.0, 0.0, 0.0), False, mk.body_inertia_cardan, mk.body_frame_cardan,
-                          mk.joint_many_cardan),
-}
+def _orientation(kind, start, normalised, suffix):
+    n = mk.ORIENTATION_SIZES[kind]
+    assert len(start) == n
+    return Orientation(n, start, normalised, *(getattr(mk, f"{k}{suffix}") for k in
+                                               ("body_inertia", "body_frame", "joint_many")))
+
+
+ORIENTATIONS = {"euler-parameters": _orientation("euler-parameters", (1.0, 0.0, 0.0, 0.0), True, ""),
+                "cardan": _orientation("cardan", (0.0, 0.0, 0.0), False, "_cardan")}
 
 
 @dataclass
@@ -83,14 +83,14 @@ class Mechanism:
         self._joints = []
         row = 0
         for k, b in enumerate(self.bodies):
-            if b.joint not in JOINT_ROWS:
-                raise ValueError(f"joint {b.joint!r}: expected one of {', '.join(JOINT_ROWS)}")
+            if b.joint not in JOINTS:
+                raise ValueError(f"joint {b.joint!r}: expected one of {', '.join(JOINTS)}")
             e, l1, l2 = mesh.locate(*b.attach)
             B = np.vstack([np.kron(shape_functions(l1, l2, mesh.da, mesh.db, o), np.eye(3))
                            for o in ((0, 0), (1, 0), (0, 1))])                        # (9, 48)
             c1, c2 = _perpendicular_pair(b.axis)
             c = np.concatenate([b.offset, c1, c2, np.asarray(b.axis, float) / np.linalg.norm(b.axis)])
-            rows = np.array(JOINT_ROWS[b.joint])
+            rows = np.array(mk.JOINT_ROW_GROUPS[b.joint])
             j = {"body": k, "element": e, "dofs": mesh.dofs[e], "red": plate.reduced[mesh.dofs[e]],
                  "B": B, "c": c, "rows": rows, "at": row + np.arange(len(rows))}
             cols, j["T"] = self._joint_columns(j)
