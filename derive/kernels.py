@@ -5,7 +5,7 @@ input hash stamped on each generated file can be taken over its JSON form.
 """
 import sympy as sp
 
-from . import damping, energy, hermite, mass, rigid, strain
+from . import energy, hermite, mass, rigid, strain, van_der_pol
 from .printer import KernelPrinter, flop_count
 
 DEFAULT_OPTIONS = {"curvature_normalization": "cubed"}
@@ -198,9 +198,9 @@ def plate_spec(options=None, workers=1):
         "orientations": [{"kind": kind, "suffix": sfx, "n": n} for kind, (sfx, n) in ORIENTATIONS.items()],
         "joints": {kind: list(rows) for kind, rows in rigid.JOINT_ROW_GROUPS.items()},
         # Exact rationals of the damping model's auxiliary problem (sect. 4.1).
-        "constants": {"mass_coefficient": _fraction(damping.mass_coefficient()),
-                      "cubic_coefficient": _fraction(damping.cubic_coefficient()),
-                      "drag_ratio": _fraction(damping.drag_ratio())},
+        "constants": {"mass_coefficient": _fraction(van_der_pol.mass_coefficient()),
+                      "cubic_coefficient": _fraction(van_der_pol.cubic_coefficient()),
+                      "drag_ratio": _fraction(van_der_pol.drag_ratio())},
     }
 
 

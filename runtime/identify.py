@@ -4,7 +4,7 @@ Young's modulus from a clamped strip's first frequency.
 The damping law is the one-degree-of-freedom oscillator ë + ω0² e + β1 ė + β2 ė|ė| = 0,
 whose Van der Pol amplitude is A(t) = 3πβ1A0 e^(−β1t/2) / (8ω0β2A0(1 − e^(−β1t/2)) + 3πβ1).
 The plate's air-drag coefficients follow from eq. 36, α1 = β1 μ, α2 = β2 μ / r with
-r = ∫S³/∫S² = 876/1183 (the paper's 0.74), derived in ancf.derive.damping.
+r = ∫S³/∫S² = 876/1183 (the paper's 0.74), derived in ancf.derive.van_der_pol.
 
 Table I's α1 = 0.53, α2 = 3.61 from β1 = 0.17, β2 = 0.85 imply μ ≈ 3.1 kg/m²; Table II's
 plate (ρ h = 7554 · 0.0004) has μ = 3.02 kg/m². `drag_coefficients` uses the μ it is given.

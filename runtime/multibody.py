@@ -42,6 +42,23 @@ ORIENTATIONS = {"euler-parameters": _orientation("euler-parameters", (1.0, 0.0, 
                 "cardan": _orientation("cardan", (0.0, 0.0, 0.0), False, "_cardan")}
 
 
+@dataclass(frozen=True, eq=False)
+class Joint:
+    """One body's joint, fixed for the run: where it sits on the plate and which rows,
+    columns and maps it has. x = (B x_element, body coordinates) is its kernel's input."""
+    body: int                 # index of the body
+    element: int              # plate element the attachment point lies in
+    dofs: np.ndarray          # the element's global coordinates (48)
+    red: np.ndarray           # their indices among the unknowns (−1: fixed)
+    B: np.ndarray             # (9, 48): element coordinates to r, r_,1, r_,2 at the point
+    c: np.ndarray             # (12,) kernel constants (r_ij, c1, c2, axis)
+    rows: np.ndarray          # rows of the joint kernel this joint uses
+    at: np.ndarray            # its rows among the constraints
+    T: np.ndarray             # (element coordinates, body coordinates) to x
+    keep: np.ndarray          # entries of x that depend on unknowns
+    cols: np.ndarray          # their columns in q
+
+
 @dataclass
 class RigidBody:
     mass: float
@@ -69,13 +86,13 @@ class Mechanism:
 
     def __init__(self, plate, bodies):
         self.plate, self.bodies = plate, list(bodies)
-        self.np = plate.n
+        self.n_plate = plate.n
         for b in self.bodies:
             if b.orientation not in ORIENTATIONS:
                 raise ValueError(f"orientation {b.orientation!r}: expected one of {', '.join(ORIENTATIONS)}")
         self._kind = [ORIENTATIONS[b.orientation] for b in self.bodies]
         sizes = [3 + o.n for o in self._kind]
-        self._start = self.np + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int) if sizes else []
+        self._start = self.n_plate + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int) if sizes else []
         self.n = plate.n + sum(sizes)
         self.symmetric = False
         self.length = plate.length
@@ -91,12 +108,11 @@ class Mechanism:
             c1, c2 = _perpendicular_pair(b.axis)
             c = np.concatenate([b.offset, c1, c2, np.asarray(b.axis, float) / np.linalg.norm(b.axis)])
             rows = np.array(mk.JOINT_ROW_GROUPS[b.joint])
-            j = {"body": k, "element": e, "dofs": mesh.dofs[e], "red": plate.reduced[mesh.dofs[e]],
-                 "B": B, "c": c, "rows": rows, "at": row + np.arange(len(rows))}
-            cols, j["T"] = self._joint_columns(j)
-            j["keep"] = np.flatnonzero(cols >= 0)
-            j["cols"] = cols[j["keep"]]
-            self._joints.append(j)
+            red = plate.reduced[mesh.dofs[e]]
+            cols, T = self._joint_columns(k, red, B)
+            keep = np.flatnonzero(cols >= 0)
+            self._joints.append(Joint(k, e, mesh.dofs[e], red, B, c, rows, row + np.arange(len(rows)), T,
+                                      keep, cols[keep]))
             row += len(rows)
         self._normalised = [k for k, o in enumerate(self._kind) if o.normalised]
         self._norm_rows = row + np.arange(len(self._normalised))
@@ -108,10 +124,10 @@ class Mechanism:
         fixed for the run: each Newton iterate only fills values."""
         Ji, Jj, Hi, Hj = [], [], [], []
         for j in self._joints:
-            Ji.append(np.repeat(j["at"], len(j["cols"])))
-            Jj.append(np.tile(j["cols"], len(j["at"])))
-            Hi.append(np.repeat(j["cols"], len(j["cols"])))
-            Hj.append(np.tile(j["cols"], len(j["cols"])))
+            Ji.append(np.repeat(j.at, len(j.cols)))
+            Jj.append(np.tile(j.cols, len(j.at)))
+            Hi.append(np.repeat(j.cols, len(j.cols)))
+            Hj.append(np.tile(j.cols, len(j.cols)))
         for row, k in zip(self._norm_rows, self._normalised):
             pidx = np.arange(self.body_slice(k)[1].start, self.body_slice(k)[1].stop)
             Ji.append(np.repeat(row, 4))
@@ -153,7 +169,7 @@ class Mechanism:
         return np.concatenate(q)
 
     def full(self, q):
-        return self.plate.full(q[:self.np])
+        return self.plate.full(q[:self.n_plate])
 
     def body_positions(self, q):
         return np.array([q[self.body_slice(k)[0]] for k in range(len(self.bodies))])
@@ -167,26 +183,31 @@ class Mechanism:
         return A
 
     # ------------------------------------------------------------------ the equations
+    def joint_coordinates(self, k, q):
+        """x = (r_i, τ1, τ2 at the attachment point, body coordinates) of joint k at q: the
+        input of the generated joint kernel."""
+        return self._joint_x(self._joints[k], q)
+
     def _joint_x(self, j, q):
-        x_el = self.plate.full(q[:self.np])[j["dofs"]]
-        r, p = self.body_slice(j["body"])
-        return np.concatenate([j["B"] @ x_el, q[r], q[p]])
+        x_el = self.plate.full(q[:self.n_plate])[j.dofs]
+        r, p = self.body_slice(j.body)
+        return np.concatenate([j.B @ x_el, q[r], q[p]])
 
     def _joint_jacobians(self, j, X):
         """Joint rows and Jacobians at the rows of X (k × nx), in one kernel call."""
         nx = X.shape[1]
         phi, Jx = np.empty((len(X), mk.JOINT_ROWS)), np.empty((len(X), mk.JOINT_ROWS, nx))
-        self._kind[j["body"]].joint_many(X, j["c"], phi, Jx)
-        return phi[:, j["rows"]], Jx[:, j["rows"]]
+        self._kind[j.body].joint_many(X, j.c, phi, Jx)
+        return phi[:, j.rows], Jx[:, j.rows]
 
-    def _joint_columns(self, j):
+    def _joint_columns(self, k, red, B):
         """Columns of q that x depends on (−1: a coordinate fixed by a boundary condition),
         and the linear map T from (element coordinates, body coordinates) to x."""
-        r, p = self.body_slice(j["body"])
+        r, p = self.body_slice(k)
         nb = p.stop - r.start
-        cols = np.concatenate([j["red"], np.arange(r.start, p.stop)])
+        cols = np.concatenate([red, np.arange(r.start, p.stop)])
         T = np.zeros((9 + nb, 48 + nb))
-        T[:9, :48] = j["B"]
+        T[:9, :48] = B
         T[9:, 48:] = np.eye(nb)
         return cols, T
 
@@ -205,13 +226,13 @@ class Mechanism:
                                                                -h * np.eye(nx)]))
             else:
                 f, Jall = self._joint_jacobians(j, x[None])
-            phi[j["at"]] = f[0]
-            Jv.append((Jall[0] @ j["T"])[:, j["keep"]].ravel())
+            phi[j.at] = f[0]
+            Jv.append((Jall[0] @ j.T)[:, j.keep].ravel())
             if hessian:
                 dJ = Jall[1:nx + 1] - Jall[nx + 1:]                         # (k, row, a)
-                Hx = np.einsum("kra,r->ak", dJ, lam[j["at"]]) / (2 * h)
-                Hq = j["T"].T @ (0.5 * (Hx + Hx.T)) @ j["T"]
-                Hv.append(Hq[np.ix_(j["keep"], j["keep"])].ravel())
+                Hx = np.einsum("kra,r->ak", dJ, lam[j.at]) / (2 * h)
+                Hq = j.T.T @ (0.5 * (Hx + Hx.T)) @ j.T
+                Hv.append(Hq[np.ix_(j.keep, j.keep)].ravel())
         for row, k in zip(self._norm_rows, self._normalised):
             p = q[self.body_slice(k)[1]]
             phi[row] = p @ p - 1.0
@@ -221,16 +242,23 @@ class Mechanism:
         J = sps.csr_matrix((np.concatenate(Jv), self._J_pattern), shape=(self.m, self.n))
         return phi, J, (np.concatenate(Hv) if hessian else None)
 
+    def _inertia(self, k, q, v, acc):
+        """Body k's rotational inertia force F and ∂F/∂q, ∂F/∂q̇, ∂F/∂q̈ (generated kernel)."""
+        b, o = self.bodies[k], self._kind[k]
+        ps = self.body_slice(k)[1]
+        F, Fq, Fv, Fa = np.empty(o.n), np.empty((o.n, o.n)), np.empty((o.n, o.n)), np.empty((o.n, o.n))
+        o.inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+        return F, Fq, Fv, Fa
+
     def _bodies(self, q, v, acc, beta_prime, gamma_prime, tangent, load=1.0):
         """Body residual rows (Newton–Euler) and their Newton block values."""
         r = np.zeros(self.n)
         values = []
         g = load * self.plate.gravity
-        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
+        for k, b in enumerate(self.bodies):
             rs, ps = self.body_slice(k)
             r[rs] = b.mass * (acc[rs] - g)
-            F, Fq, Fv, Fa = np.empty(o.n), np.empty((o.n, o.n)), np.empty((o.n, o.n)), np.empty((o.n, o.n))
-            o.inertia(q[ps].copy(), v[ps].copy(), acc[ps].copy(), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+            F, Fq, Fv, Fa = self._inertia(k, q, v, acc)
             r[ps] = F
             if tangent:
                 values += [np.full(3, beta_prime * b.mass), (Fq + gamma_prime * Fv + beta_prime * Fa).ravel()]
@@ -238,16 +266,17 @@ class Mechanism:
 
     def residual(self, q, v, acc, lam, beta_prime, gamma_prime, tangent=True, load=1.0):
         """The plate's rows, the bodies' Newton–Euler rows and Φ_qᵀ λ (ancf.system)."""
-        plate = self.plate.residual(q[:self.np], v[:self.np], acc[:self.np], None, beta_prime, gamma_prime,
+        plate = self.plate.residual(q[:self.n_plate], v[:self.n_plate], acc[:self.n_plate], None, beta_prime,
+                                    gamma_prime,
                                     tangent, load)
         r, body_values = self._bodies(q, v, acc, beta_prime, gamma_prime, tangent, load)
         phi, J, H = self.constraints(q, lam, hessian=tangent)
-        r[:self.np] += plate.r
+        r[:self.n_plate] += plate.r
         r += J.T @ lam
         A = None
         if tangent:
             P = plate.A.tocsr()
-            indptr = np.concatenate([P.indptr, np.full(self.n - self.np, P.indptr[-1])])
+            indptr = np.concatenate([P.indptr, np.full(self.n - self.n_plate, P.indptr[-1])])
             A = (sps.csr_matrix((P.data, P.indices, indptr), shape=(self.n, self.n))
                  + sps.csr_matrix((np.concatenate([H, body_values]), self._H_pattern),
                                   shape=(self.n, self.n)))
@@ -265,38 +294,36 @@ class Mechanism:
         """The plate's layout for the compiled step, with the bodies and joints as its border."""
         L = self.plate.step_layout(storage, threads)
         kinds = list(ORIENTATIONS)
-        rows = [(j["element"], j["body"]) for j in self._joints for _ in j["rows"]]
+        rows = [(j.element, j.body) for j in self._joints for _ in j.rows]
         rows += [(-1, k) for k in self._normalised]
         ints = lambda x: np.ascontiguousarray(x, dtype=np.int64).reshape(-1)  # noqa: E731
         L.update(
-            nb=self.n - self.np, m=self.m, gravity=tuple(self.plate.gravity),
+            nb=self.n - self.n_plate, m=self.m, gravity=tuple(self.plate.gravity),
             kernels=[(mk.BODY_INERTIA, mk.JOINT), (mk.BODY_INERTIA_CARDAN, mk.JOINT_CARDAN)],
             bstart=ints(self._start), bsize=ints([3 + o.n for o in self._kind]),
             bkind=ints([kinds.index(b.orientation) for b in self.bodies]),
             bmass=np.array([b.mass for b in self.bodies], float),
             binertia=np.array([b.inertia for b in self.bodies], float).reshape(-1, 3),
             bnormalised=ints(self._normalised), norm_row=ints(self._norm_rows),
-            jel=ints([j["element"] for j in self._joints]), jbody=ints([j["body"] for j in self._joints]),
-            jat=ints([j["at"][0] for j in self._joints]), jnrows=ints([len(j["rows"]) for j in self._joints]),
-            jrows=np.array([np.pad(j["rows"], (0, 6 - len(j["rows"]))) for j in self._joints],
+            jel=ints([j.element for j in self._joints]), jbody=ints([j.body for j in self._joints]),
+            jat=ints([j.at[0] for j in self._joints]), jnrows=ints([len(j.rows) for j in self._joints]),
+            jrows=np.array([np.pad(j.rows, (0, 6 - len(j.rows))) for j in self._joints],
                            dtype=np.int64).reshape(-1, 6),
-            jB=np.array([j["B"] for j in self._joints], float).reshape(-1, 9, 48),
-            jc=np.array([j["c"] for j in self._joints], float).reshape(-1, 12),
+            jB=np.array([j.B for j in self._joints], float).reshape(-1, 9, 48),
+            jc=np.array([j.c for j in self._joints], float).reshape(-1, 12),
             rel=ints([r[0] for r in rows]), rbody=ints([r[1] for r in rows]))
         return L
 
     def damping_power(self, v):
-        return self.plate.damping_power(v[:self.np])
+        return self.plate.damping_power(v[:self.n_plate])
 
     def mass_matrix(self, q, v=None):
         """∂(M q̈)/∂q̈ at (q, v): the plate's constant mass and each body's m I3 and rotational
         mass (for Euler parameters 4 Gᵀ J G, singular along p, which pᵀp = 1 takes care of)."""
         v = np.zeros(self.n) if v is None else v
         blocks = [self.plate.M]
-        for k, (b, o) in enumerate(zip(self.bodies, self._kind)):
-            _, ps = self.body_slice(k)
-            F, Fq, Fv, Fa = np.empty(o.n), np.empty((o.n, o.n)), np.empty((o.n, o.n)), np.empty((o.n, o.n))
-            o.inertia(q[ps].copy(), v[ps].copy(), np.zeros(o.n), np.asarray(b.inertia, float), F, Fq, Fv, Fa)
+        for k, b in enumerate(self.bodies):
+            Fa = self._inertia(k, q, v, np.zeros(self.n))[3]
             blocks += [sps.identity(3) * b.mass, sps.csr_matrix(Fa)]
         return sps.block_diag(blocks, format="csr")
 
@@ -314,7 +341,7 @@ class Mechanism:
         return sol[:self.n], sol[self.n:], res.power
 
     def energies(self, q, v, stepper=None):
-        e = self.plate.energies(q[:self.np], v[:self.np], stepper)
+        e = self.plate.energies(q[:self.n_plate], v[:self.n_plate], stepper)
         A = np.empty((3, 3))
         g = self.plate.gravity
         for k, (b, o) in enumerate(zip(self.bodies, self._kind)):

@@ -4,14 +4,14 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from ancf.derive import damping
+from ancf.derive import van_der_pol
 from ancf.identify import drag_coefficients, fit_damping, peaks, van_der_pol_amplitude, youngs_modulus
 
 
 def test_auxiliary_problem_constants_are_the_papers():
-    assert damping.mass_coefficient() == sp.Rational(104, 405)
-    assert damping.cubic_coefficient() == sp.Rational(2336, 12285)
-    assert abs(float(damping.drag_ratio()) - 0.74) < 1e-3
+    assert van_der_pol.mass_coefficient() == sp.Rational(104, 405)
+    assert van_der_pol.cubic_coefficient() == sp.Rational(2336, 12285)
+    assert abs(float(van_der_pol.drag_ratio()) - 0.74) < 1e-3
 
 
 def test_table_two_frequency_gives_189_gpa():

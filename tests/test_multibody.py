@@ -104,7 +104,7 @@ def test_revolute_joint_keeps_its_axis_and_lets_the_body_swing_about_it():
     for _ in range(100):
         s = integ.advance(s, 1e-3)
     q = s.u
-    x = mech._joint_x(mech._joints[0], q)
+    x = mech.joint_coordinates(0, q)
     t1, t2 = x[3:6], x[6:9]
     a = t1 / np.linalg.norm(t1)
     b = t2 - (t1 @ t2) / (t1 @ t1) * t1
@@ -128,7 +128,7 @@ def test_spherical_joint_carries_an_offset_centre_of_mass_like_a_pendulum():
     s = integ.initial_state()
     for _ in range(100):
         s = integ.advance(s, 1e-3)
-    x = mech._joint_x(mech._joints[0], s.u)
+    x = mech.joint_coordinates(0, s.u)
     assert abs(np.linalg.norm(x[9:12] - x[:3]) - 0.03) < 1e-10
 
 

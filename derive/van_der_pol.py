@@ -1,4 +1,4 @@
-"""The one-degree-of-freedom auxiliary problem behind the paper's damping model (sect. 4.1).
+"""The Van der Pol auxiliary problem behind the paper's damping model (sect. 4.1) (one degree of freedom).
 
 The plate's motion is represented by its tip deflection e with the static shape of a
 uniformly loaded cantilever, S(ξ) = (6ξ² − 4ξ³ + ξ⁴)/3, ξ = p1/a.
