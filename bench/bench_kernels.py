@@ -21,7 +21,7 @@ os.environ["OMP_NUM_THREADS"] = str(args.threads)  # before the kernels' OpenMP 
 import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
-from ancf import reference  # noqa: E402
+from ancf import testing as reference  # noqa: E402
 from ancf.element import PlateElement, rigidities  # noqa: E402
 from ancf.generated import plate_kernels  # noqa: E402
 

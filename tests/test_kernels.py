@@ -3,9 +3,8 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from test_reference import _bfs_bending_stiffness
 
-from ancf import reference as ref
+from ancf import testing as ref
 from ancf.derive import energy, hermite, mass, strain
 from ancf.element import PlateElement, rigidities, shape_functions
 from ancf.generated import plate_kernels as k
@@ -155,7 +154,7 @@ def test_cylinder_energy_density_is_D11_over_2R2():
 def test_flat_tangent_is_the_bogner_fox_schmit_plate(element):
     _, K = element.force_tangent(flat())
     z = np.arange(2, 48, 3)
-    assert rel(K[0][np.ix_(z, z)], _bfs_bending_stiffness(A, B, E, NU, H)) < 1e-10
+    assert rel(K[0][np.ix_(z, z)], ref.bfs_bending_stiffness(A, B, E, NU, H)) < 1e-10
 
 
 def test_batches_reproduce_single_elements(element):

@@ -1,9 +1,9 @@
-"""Tests of the independent NumPy plate element (runtime/reference.py)."""
+"""Tests of the independent NumPy plate element (ancf.testing, runtime/testing.py)."""
 
 import numpy as np
 import pytest
 
-from ancf import reference as ref
+from ancf import testing as ref
 
 NORMALIZATIONS = ["cubed", "unit"]
 
@@ -245,30 +245,6 @@ def test_cylinder_element_energy():
 # --------------------------------------------------------------------------------------
 # 5. linear limit: Bogner-Fox-Schmit bending stiffness
 # --------------------------------------------------------------------------------------
-def _bfs_bending_stiffness(a, b, E, nu, h, ng=6):
-    """Kirchhoff plate stiffness int B^T D B with B = (w_11, w_22, 2 w_12), built from
-    power-basis polynomials (numpy.polynomial), integrated by an ng x ng Gauss rule."""
-    P = np.polynomial.Polynomial
-
-    def basis(l):
-        x = P([0, 1 / l])
-        return [1 - 3 * x**2 + 2 * x**3, l * (x - 2 * x**2 + x**3),
-                3 * x**2 - 2 * x**3, l * (x**3 - x**2)]
-
-    fa, fb = basis(a), basis(b)
-    xg, wg = np.polynomial.legendre.leggauss(ng)
-    p1, p2 = 0.5 * a * (xg + 1), 0.5 * b * (xg + 1)
-    def ev(fs, p, k):       # (4, ng)
-        return np.array([f.deriv(k)(p) if k else f(p) for f in fs])
-    w11 = np.einsum("ix,jy->xyij", ev(fa, p1, 2), ev(fb, p2, 0)).reshape(ng, ng, 16)
-    w22 = np.einsum("ix,jy->xyij", ev(fa, p1, 0), ev(fb, p2, 2)).reshape(ng, ng, 16)
-    w12 = np.einsum("ix,jy->xyij", ev(fa, p1, 1), ev(fb, p2, 1)).reshape(ng, ng, 16)
-    Bk = np.stack([w11, w22, 2 * w12], axis=2)  # (ng, ng, 3, 16)
-    Dm = E * h**3 / (12 * (1 - nu**2)) * np.array([[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]])
-    wts = 0.25 * a * b * np.outer(wg, wg)
-    return np.einsum("xy,xyak,ab,xybl->kl", wts, Bk, Dm, Bk)
-
-
 @pytest.mark.parametrize("normalization", NORMALIZATIONS)
 def test_linear_limit_bfs_bending(normalization):
     el = ref.ReferencePlateElement(A, B, H, ref.rigidities(E_MOD, NU, H),
@@ -277,7 +253,7 @@ def test_linear_limit_bfs_bending(normalization):
     K = K[0]
     z = np.arange(2, 48, 3)
     xy = np.setdiff1d(np.arange(48), z)
-    K_bfs = _bfs_bending_stiffness(A, B, E_MOD, NU, H)
+    K_bfs = ref.bfs_bending_stiffness(A, B, E_MOD, NU, H)
     assert _rel_max(K[np.ix_(z, z)], K_bfs) < 1e-10
     # in-plane and transverse motions decouple at the flat state
     assert np.abs(K[np.ix_(xy, z)]).max() < 1e-12 * np.abs(K).max()

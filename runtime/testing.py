@@ -1,4 +1,6 @@
-"""Independent NumPy implementation used as test oracle and benchmark baseline.
+"""What tests and benchmarks share (ancf.testing): the independent NumPy oracle of the
+element, used as test oracle and benchmark baseline, and the Kirchhoff (BFS) stiffness it
+is checked against.
 
 The 48-coordinate ANCF thin plate element of Yoo et al. (2004): strain energy, elastic
 force and tangent stiffness, written by hand in plain, vectorised NumPy (no SymPy, no
@@ -62,6 +64,7 @@ import numpy as np
 
 __all__ = [
     "ReferencePlateElement",
+    "bfs_bending_stiffness",
     "energy_density",
     "energy_density_gradient",
     "energy_density_hessian",
@@ -471,3 +474,27 @@ class ReferencePlateElement:
         K = np.matmul(T.reshape(ne, 144, npt * 5), self._Nflat)          # (ne, 144, 16)
         K = K.reshape(ne, 48, 3, 16).transpose(0, 1, 3, 2).reshape(ne, 48, 48)
         return Qf, K
+
+
+def bfs_bending_stiffness(a, b, E, nu, h, ng=6):
+    """Kirchhoff plate stiffness int B^T D B with B = (w_11, w_22, 2 w_12), built from
+    power-basis polynomials (numpy.polynomial), integrated by an ng x ng Gauss rule."""
+    P = np.polynomial.Polynomial
+
+    def basis(l):
+        x = P([0, 1 / l])
+        return [1 - 3 * x**2 + 2 * x**3, l * (x - 2 * x**2 + x**3),
+                3 * x**2 - 2 * x**3, l * (x**3 - x**2)]
+
+    fa, fb = basis(a), basis(b)
+    xg, wg = np.polynomial.legendre.leggauss(ng)
+    p1, p2 = 0.5 * a * (xg + 1), 0.5 * b * (xg + 1)
+    def ev(fs, p, k):       # (4, ng)
+        return np.array([f.deriv(k)(p) if k else f(p) for f in fs])
+    w11 = np.einsum("ix,jy->xyij", ev(fa, p1, 2), ev(fb, p2, 0)).reshape(ng, ng, 16)
+    w22 = np.einsum("ix,jy->xyij", ev(fa, p1, 0), ev(fb, p2, 2)).reshape(ng, ng, 16)
+    w12 = np.einsum("ix,jy->xyij", ev(fa, p1, 1), ev(fb, p2, 1)).reshape(ng, ng, 16)
+    Bk = np.stack([w11, w22, 2 * w12], axis=2)  # (ng, ng, 3, 16)
+    Dm = E * h**3 / (12 * (1 - nu**2)) * np.array([[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]])
+    wts = 0.25 * a * b * np.outer(wg, wg)
+    return np.einsum("xy,xyak,ab,xybl->kl", wts, Bk, Dm, Bk)
