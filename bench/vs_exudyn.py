@@ -12,7 +12,7 @@ and one slope per node) is a peer, and Exudyn's ANCF thin plate (ObjectANCFThinP
 coordinates: position and two slopes at four nodes) is the plate-to-plate peer.
 
 Both sides: generalized-α with spectral radius ρ∞ = 0.9, dt = 1 ms, from rest at the flat
-state. ancf: its defaults otherwise (full Newton, relative residual 1e-8), the case files
+state. ancf: its defaults otherwise (modified Newton, relative residual 1e-8), the case files
 bench/cases/strip_6x1.toml and strip_12x1_mass.toml, run through `ancf.run` (no VTK, no
 plot), each in a subprocess with OMP_NUM_THREADS = 1 or 2 set before the import. Exudyn: its
 defaults otherwise (modified Newton with Jacobian reuse, dense LU, one thread) but Newton's

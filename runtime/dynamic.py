@@ -32,7 +32,7 @@ def _failure(kind, s, h, detail):
 METHODS = ("generalized-alpha", "hht-alpha")
 NEWTON = ("full", "modified")
 # A reused Newton matrix is refreshed once an increment shrinks by less than this factor.
-MAX_RATE = 0.5
+MAX_RATE = 0.7
 
 
 def coefficients(method, rho_inf):
@@ -99,10 +99,12 @@ class Integrator:
         if self.newton not in NEWTON:
             raise ValueError(f"newton = {self.newton!r}: expected one of {', '.join(NEWTON)}")
         self.am, self.af, self.gamma, self.beta = coefficients(self.method, self.rho_inf)
-        self._solve, self._solve_bp = None, None
         self._length = self.model.length
+        self._weights = self.model.increment_weights()
         self._solver = DirectSolver(symmetric=self.model.symmetric and self.model.m == 0)
         self._stepper = None
+        if not self.compiled and self.newton != "full":
+            raise ValueError("the Python reference step is full Newton: compiled=False needs newton='full'")
         if self.compiled:
             from ancf.stepper import Stepper
             self._stepper = Stepper(self.model.step_layout())
@@ -127,6 +129,10 @@ class Integrator:
         """One step of size h from state s; returns the new state or raises SimulationError."""
         if self._stepper is not None:
             return self._compiled_step(s, h)
+        return self._reference_step(s, h)
+
+    def _reference_step(self, s, h):
+        """The step in Python with full Newton: the reference the compiled step is tested against."""
         m, am, af, gamma, beta = self.model, self.am, self.af, self.gamma, self.beta
         t0 = time.perf_counter()
         n = m.n
@@ -136,26 +142,14 @@ class Integrator:
         v = s.v + h * ((1 - gamma) * s.a + gamma * a)
         bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂q
         gp = gamma / (beta * h)                     # ∂v/∂q
-        full = self.newton == "full"
-        if self._solve is not None and self._solve_bp != bp:
-            self._solve = None          # a factorisation made for another step size
-        res_norm, scale, previous, cons, last_dn = np.inf, 1.0, np.inf, 0.0, np.inf
-        finite, saved = True, None
+        res_norm, scale, cons, finite = np.inf, 1.0, 0.0, True
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
-            need_tangent = full or self._solve is None
-            res = m.residual(u, v, acc, lam, bp, gp, need_tangent)
+            res = m.residual(u, v, acc, lam, bp, gp, True)
             tb = time.perf_counter()
             self.timing.assembly += tb - ta
             res_norm = float(np.linalg.norm(res.r))
             cons = float(np.linalg.norm(res.phi)) if len(res.phi) else 0.0
-            if saved is not None and not res_norm < previous:
-                # An increment from a reused matrix made things worse (a large rotation
-                # turns the old membrane stiffness against the motion): take it back and
-                # refresh the matrix where the iterate was still good.
-                u, v, acc, a, lam, previous, last_dn = saved
-                self._solve, saved = None, None
-                continue
             # The scale comes from the last converged state and the applied loads, not from
             # this iterate, whose own internal forces could be anything.
             scale = max(s.scale, res.external)
@@ -164,19 +158,15 @@ class Integrator:
                 break
             if res_norm <= self.tol * scale and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power, res.scale)
-            if need_tangent:
-                try:
-                    self._solve = self._solver.factorize(newton_matrix(res, bp))
-                except (RuntimeError, np.linalg.LinAlgError) as err:
-                    self._solve = None
-                    raise _failure("singular", s, h, err) from None
-                self._solve_bp = bp
-                self.timing.factorizations += 1
-                self.timing.factorization += time.perf_counter() - tb
-                tb = time.perf_counter()
-            saved = None if need_tangent else (u, v, acc, a, lam, res_norm, last_dn)
+            try:
+                solve = self._solver.factorize(newton_matrix(res, bp))
+            except (RuntimeError, np.linalg.LinAlgError) as err:
+                raise _failure("singular", s, h, err) from None
+            self.timing.factorizations += 1
+            self.timing.factorization += time.perf_counter() - tb
+            tb = time.perf_counter()
             rhs = np.concatenate([res.r, bp * res.phi]) if len(res.phi) else res.r
-            sol = -self._solve(rhs)
+            sol = -solve(rhs)
             self.timing.solve += time.perf_counter() - tb
             du = sol[:n]
             u = u + du
@@ -186,22 +176,10 @@ class Integrator:
             if len(res.phi):
                 lam = lam + bp * sol[n:]
             # The residual of a stiff plate has a round-off floor far above tol·|F|; an
-            # increment this small (tol times the plate's size) is converged all the same. A
-            # step on a reused factorisation converges only linearly: its error is
-            # |du|·rate/(1 − rate), with the rate measured from the last two increments.
-            dn = float(np.linalg.norm(du))
-            if need_tangent:
-                error = dn
-            else:   # no rate yet on the first reused step, so no estimate
-                error = dn * dn / (last_dn - dn) if np.isfinite(last_dn) and dn < last_dn else np.inf
-            if error <= self.tol * self._length and cons <= self.tol * self._length:
+            # increment this small (tol times the plate's size, in metres) is converged all the same.
+            if float(np.linalg.norm(self._weights * du)) <= self.tol * self._length and cons <= self.tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it, t0, None, res.scale)
-            if not full and (it % 8 == 0 or (not need_tangent and np.isfinite(last_dn) and dn > MAX_RATE * last_dn)):
-                self._solve = None      # modified Newton converging slowly: refresh the tangent
-            last_dn = dn
-            previous = res_norm
         self.timing.total += time.perf_counter() - t0
-        self._solve = None
         if not finite:
             raise _failure("not finite", s, h, it)
         raise _failure("not converged", s, h, (res_norm, self.max_iter, self.tol * scale, cons))

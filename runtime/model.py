@@ -232,6 +232,13 @@ class PlateModel:
     def mass_matrix(self, q=None):
         return self.M
 
+    def increment_weights(self):
+        """Per unknown, the length that turns it into a displacement (the Newton increment's
+        norm is in metres): 1 for positions, the element's sides for the slopes r_,1 and r_,2,
+        their product for r_,12."""
+        kind = (self.free % NODAL) // 3
+        return np.array([1.0, self.mesh.da, self.mesh.db, self.mesh.da * self.mesh.db])[kind]
+
     def position_coordinates(self):
         """Indices among the unknowns of the nodal positions r (not the slopes)."""
         return np.flatnonzero((self.free % NODAL) < 3)
@@ -251,6 +258,7 @@ class PlateModel:
                 "xfix": np.where(red < 0, self.x0[dofs], 0.0),
                 "ta": el.ta, "wa": el.wa, "tb": el.tb, "wb": el.wb, "params": el.params,
                 "Me": np.ascontiguousarray(self.element_mass), "F": np.ascontiguousarray(self.F), "u0": self.u0(),
+                "increment_weights": self.increment_weights(),
                 "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
                 "damping": DAMPING_MODELS.index(d.model),
                 "damping_coefficients": (d.alpha, d.alpha1, d.alpha2, d.beta1, d.beta2),

@@ -248,6 +248,15 @@ class Mechanism:
         return Residual(r, phi, A, J, max(plate.scale, *weights, 1e-300), plate.power,
                         max(plate.external, *weights))
 
+    def increment_weights(self):
+        """The plate's (PlateModel.increment_weights); a body's centre of mass 1, its
+        orientation coordinates the plate's size (an angle times a length)."""
+        w = np.full(self.n, self.length)
+        w[:self.np] = self.plate.increment_weights()
+        for k in range(len(self.bodies)):
+            w[self.body_slice(k)[0]] = 1.0
+        return w
+
     def position_coordinates(self):
         """Indices in q of the plate's nodal positions and the bodies' centres of mass."""
         return np.concatenate([self.plate.position_coordinates()]
@@ -257,6 +266,7 @@ class Mechanism:
     def step_layout(self, storage=None, threads=None):
         """The plate's layout for the compiled step, with the bodies and joints as its border."""
         L = self.plate.step_layout(storage, threads)
+        L["increment_weights"] = self.increment_weights()
         kinds = list(ORIENTATIONS)
         rows = [(j["element"], j["body"]) for j in self._joints for _ in j["rows"]]
         rows += [(-1, k) for k in self._normalised]

@@ -44,6 +44,8 @@ CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = 0, 1, 2, 3
 cdef int MAX_BODY = 7          # coordinates of one body: centre of mass + 4 Euler parameters
 cdef int MAX_X = 16            # joint variables: r_i, τ1, τ2, r_j, orientation
 cdef int JOINT_ROWS = 11       # rows of the generated joint kernel
+# A reused matrix's increment is taken back when the residual grows by this factor.
+cdef double GROWTH = 1.5
 # Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
 cdef int MAX_SKIP = 8
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
@@ -54,6 +56,14 @@ cdef inline double _now() noexcept nogil:
     cdef timespec ts
     clock_gettime(CLOCK_MONOTONIC, &ts)
     return ts.tv_sec + 1e-9 * ts.tv_nsec
+
+
+cdef inline double _weighted_norm(const double* x, const double* w, Py_ssize_t n) noexcept nogil:
+    cdef double s = 0.0
+    cdef Py_ssize_t i
+    for i in range(n):
+        s += (w[i] * x[i]) ** 2
+    return sqrt(s)
 
 
 cdef inline double _norm(const double* x, Py_ssize_t n) noexcept nogil:
@@ -76,7 +86,7 @@ cdef class Stepper:
     cdef const long[:, ::1] red
     cdef const double[:, ::1] xfix
     cdef const double[:, :, ::1] ta, tb, tta, ttb
-    cdef const double[::1] wa, wb, twa, twb, params, F, sbar, u0
+    cdef const double[::1] wa, wb, twa, twb, params, F, sbar, u0, weights
     cdef int n1t, n2t
     cdef double[:, ::1] Qt
     cdef const double[:, ::1] Me
@@ -132,6 +142,7 @@ cdef class Stepper:
         self.n1t, self.n2t = self.tta.shape[1], self.ttb.shape[1]
         self.Me, self.F, self.sbar, self.area = L["Me"], L["F"], L["sbar"], L["area"]
         self.u0 = L["u0"]
+        self.weights = L["increment_weights"]
         self.damping = L["damping"]
         self.alpha, self.a1, self.a2, self.b1, self.b2 = L["damping_coefficients"]
         self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 128)
@@ -683,6 +694,10 @@ cdef class Stepper:
                 x[k] -= self.Y[i * n + k] * c
 
     # ------------------------------------------------------------------ one step
+    cdef double _size(self, const double* du) noexcept nogil:
+        """|du| in metres: each coordinate times the length that turns it into a displacement."""
+        return _weighted_norm(du, &self.weights[0], self.N)
+
     cdef bint _refresh(self, bint carried):
         """Drop the matrix. One carried over from earlier steps that needs refreshing makes the
         next steps refresh at once, for longer after each such failure; returns False."""
@@ -728,7 +743,7 @@ cdef class Stepper:
         refreshed on slower contraction, a growing residual or a new step size.
         """
         cdef Py_ssize_t i
-        cdef int N = self.N, n = self.n, nb = self.nb, m = self.m, it = 0, status = NOT_CONVERGED
+        cdef int N = self.N, n = self.n, nb = self.nb, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
@@ -764,10 +779,12 @@ cdef class Stepper:
             scale = max(scale_prev, self.external)
             if self.trace is not None:
                 self.trace.append(("R", it, need, self.res_norm, scale))
-            if reused and not self.res_norm < previous:
+            if reused and not self.res_norm < GROWTH * previous:
                 # An increment from a reused matrix made things worse (a rotation turns the old
                 # membrane stiffness against the motion): take it back, and refresh the matrix
-                # where the iterate was still good.
+                # where the iterate was still good. (A stiff plate's residual is dominated by its
+                # membrane part, which a good matrix may leave a little larger: growth below
+                # GROWTH is left to the contraction test.)
                 self._restore(u, v, acc, a, lam)
                 previous, last_dn = self.saved_norms[0], self.saved_norms[1]
                 reused = False
@@ -795,13 +812,21 @@ cdef class Stepper:
                 x[N + i] = -bp * self.phi[i]
             self._solve(x)
             self.t_solve += _now() - t1
-            dn = _norm(x, N)
+            dn = self._size(x)
             if self.trace is not None:
                 self.trace.append(("du", it, need, dn, last_dn))
-            if not full and not need and (isfinite(last_dn) and dn > max_rate * last_dn or it % 8 == 0):
-                # Contracting too slowly on a reused matrix: refresh it here, without this increment.
+            # A reused matrix whose increments grow, or shrink slowly twice running (the first
+            # increments of a step can shrink slowly while the matrix is good): refresh it here,
+            # without this increment.
+            slow = slow + 1 if not need and isfinite(last_dn) and dn > max_rate * last_dn else 0
+            if not full and not need and (slow >= 2 or (slow and dn > last_dn) or it % 8 == 0):
+                if reused and self.res_norm > previous:
+                    # and the reused increment that led here made the residual grow: go back
+                    # to where it was smaller before refreshing
+                    self._restore(u, v, acc, a, lam)
+                    self.rollbacks += 1
                 carried = self._refresh(carried)
-                last_dn, reused = INFINITY, False
+                last_dn, reused, slow = INFINITY, False, 0
                 continue
             reused = not need
             if reused:
