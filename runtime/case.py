@@ -25,9 +25,9 @@ import numpy as np
 
 __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
-    "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output",
+    "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output", "Sweep",
     "EDGES", "BOUNDARY_TYPES", "JOINTS", "ORIENTATIONS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
-    "DEFAULT_GRAVITY", "load_case", "parse_case", "read_case_data", "bundled_cases",
+    "DEFAULT_GRAVITY", "SAMPLES", "load_case", "parse_case", "parse_sweep", "read_case_data", "bundled_cases",
 ]
 
 Vec2 = tuple[float, float]
@@ -43,6 +43,7 @@ DAMPING_PARAMS = {"none": (), "mass-proportional": ("alpha",),
 METHODS = ("generalized-alpha", "hht-alpha")
 NEWTON = ("full", "modified")
 MODES_ABOUT = ("undeformed", "static")
+SAMPLES = ("grid", "random", "lhs")   # [sweep] sample, ancf sweep --sample
 DEFAULT_GRAVITY: Vec3 = (0.0, 0.0, -9.81)
 
 
@@ -187,10 +188,20 @@ class Case:
     title: Optional[str] = None   # the `title` key, else the file's first comment line
 
 
+@dataclass(frozen=True)
+class Sweep:
+    """The [sweep] table: what `ancf sweep CASE` runs. It is not part of a Case (a run of the
+    case runs the base case, and a run's content hash never sees the table)."""
+    sets: tuple           # ((key, [values]), ...); a random / lhs sample: values [lo, hi]
+    sample: str = "grid"  # one of SAMPLES
+    n: Optional[int] = None   # points of a random / lhs sample
+    seed: int = 0
+
+
 # ----------------------------------------------------------------------------- helpers
 
 _TABLES = ("plate", "material", "mesh", "boundary", "gravity", "load", "body", "damping",
-           "solver", "modes", "output")
+           "solver", "modes", "output", "sweep")
 _ARRAYS = ("boundary", "load", "body")   # arrays of tables: [[name]]
 
 
@@ -662,6 +673,63 @@ def _field_names(t: _Table) -> tuple[str, ...]:
     return tuple(raw)
 
 
+def _sweep(data) -> Optional[Sweep]:
+    """[sweep]: sample, n and seed as `ancf sweep` takes them, and [sweep.set] "KEY" = a list
+    of values (grid) or a range [lo, hi] / {min = lo, max = hi} (random, lhs). The points
+    themselves are validated by `ancf sweep`, which applies them to the case."""
+    if data is None:
+        return None
+    t = _Table("[sweep]", data, ("sample", "n", "seed", "set"))
+    sample = t.choice("sample", SAMPLES, default="grid")
+    n, seed = None, 0
+    if sample == "grid":
+        for key in ("n", "seed"):
+            if t.has(key):
+                t.fail(key, f"{key} is for sample = 'random' or 'lhs'; a grid runs every "
+                            "combination of the values")
+    else:
+        t.require("n", f"sample = {sample!r} draws n points")
+        n = t.integer("n")
+        seed = t.integer("seed", default=0, lo=0, hi=2**32 - 1)
+    table = t.require("set", 'the swept keys, e.g. [sweep.set] "material.E" = [1.5e11, 1.9e11]')
+    if not isinstance(table, Mapping) or not table:
+        t.fail("set", 'expected a table of keys and values, e.g. [sweep.set] "material.E" = [1.5e11, 1.9e11]')
+    return Sweep(tuple((key, _sweep_values(key, v, sample)) for key, v in table.items()), sample, n, seed)
+
+
+def _sweep_values(key: str, value, sample: str) -> list:
+    from ancf.study import _parts   # the key-path syntax that ancf sweep applies
+    where = "[sweep.set]"
+    try:
+        _parts(key)
+    except CaseError as err:
+        raise CaseError(f"{where} {err}") from None
+    if key.split(".")[0].split("[")[0] in ("sweep", "title"):
+        _fail(where, f'"{key}"', value, "name a key of the case's other tables, e.g. material.E")
+    if sample == "grid":
+        if not _is_list(value) or not len(value):
+            _fail(where, f'"{key}"', value, "a grid takes a list of values [V1, V2, ...]")
+        return list(value)
+    if isinstance(value, Mapping):
+        r = _Table(f'{where} "{key}"', value, ("min", "max"))
+        value = [r.require("min", "the range's low end"), r.require("max", "the range's high end")]
+    if not (_is_list(value) and len(value) == 2 and all(_is_real(v) for v in value)
+            and value[0] < value[1]):
+        _fail(where, f'"{key}"', value, f"sample = {sample!r} takes a range [lo, hi] or "
+                                        "{min = lo, max = hi} of two numbers with lo < hi")
+    return list(value)
+
+
+def parse_sweep(data: Mapping, source: str = "<dict>") -> Optional[Sweep]:
+    """The [sweep] table of a parsed case dict, validated (None when it has none)."""
+    try:
+        return _sweep(_single(data, "sweep") if isinstance(data, Mapping) else None)
+    except CaseError as err:
+        if str(source) != "<dict>":
+            raise CaseError(f"{source}: {err}") from None
+        raise
+
+
 # ----------------------------------------------------------------------------- API
 
 def parse_case(data: Mapping, source: str = "<dict>", *, title: Optional[str] = None) -> Case:
@@ -731,6 +799,7 @@ def _parse(data, source: str, fallback_title) -> Case:
     if "title" in data and not isinstance(data["title"], str):
         _fail("", "title", data["title"], "expected a string")
     plate = _plate(_single(data, "plate"))
+    _sweep(_single(data, "sweep"))   # validated here; `ancf sweep` runs it, a run ignores it
     return Case(
         plate=plate,
         material=_material(_single(data, "material")),

@@ -177,9 +177,11 @@ def _study(command, prepare, work):
 
 def _sweep_points(args):
     from ancf.study import parse_set
-    from ancf.sweep import prepare
+    from ancf.sweep import plan, prepare
     from ancf.case import CaseError
-    sets = [parse_set(text) for text in args.set]
+    sets = [parse_set(text) for text in args.set or ()]
+    # the case's [sweep] table under the command line's options; the sweep records these
+    sets, args.sample, args.n, args.seed = plan(args.case, sets, args.sample, args.n, args.seed)
     for key in (args.plot.split(",") if args.plot else []):
         if key not in [k for k, _ in sets]:
             raise CaseError(f"--plot {key}: not a swept key ({', '.join(k for k, _ in sets)})")
@@ -304,13 +306,15 @@ def parser():
     c.set_defaults(func=_cases)
     w = sub.add_parser("sweep", help="a case over a grid or sample of key values, runs as Dask tasks")
     w.add_argument("case", help="a bundled case name or a TOML file")
-    w.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
+    w.add_argument("--set", action="append", metavar="KEY=V1,V2,...",
                    help="a key path (material.E, damping.alpha1, body[0].mass, mesh.n1, solver.dt) and "
-                        "its values; LO,HI with --sample random|lhs; repeat for more keys")
-    w.add_argument("--sample", default="grid", choices=("grid", "random", "lhs"),
-                   help="grid: every combination (default); random / lhs: --n points in the ranges")
+                        "its values; LO,HI with --sample random|lhs; repeat for more keys; replaces "
+                        "or adds to the case's [sweep.set] (default: the case's [sweep] table)")
+    w.add_argument("--sample", choices=("grid", "random", "lhs"),
+                   help="grid: every combination (default, or the [sweep] table's); random / lhs: "
+                        "--n points in the ranges")
     w.add_argument("--n", type=int, help="points of a random or Latin-hypercube sample")
-    w.add_argument("--seed", type=int, default=0, help="of the random / lhs sample (default 0)")
+    w.add_argument("--seed", type=int, help="of the random / lhs sample (default 0, or the [sweep] table's)")
     w.add_argument("--out", default="out", help="output folder (default: out)")
     w.add_argument("--plot", metavar="KEY[,KEY2]", help="the keys sweep.png draws against (default: the first two)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")

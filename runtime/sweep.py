@@ -7,6 +7,8 @@
 
 Every point is validated before anything runs. A failed point is recorded with its error; a
 sweep that is interrupted and started again reuses the points whose folder holds a result.
+The keys and sample come from --set / --sample / --n / --seed over the case's [sweep] table
+(`plan`); the table is no part of the points' cases.
 """
 import csv
 import itertools
@@ -17,10 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ancf.case import CaseError, read_case_data
+from ancf.case import SAMPLES, CaseError, parse_sweep, read_case_data
 from ancf.study import Engine, case_hash, load_result, variant
-
-SAMPLES = ("grid", "random", "lhs")
 
 
 def _is_number(v):
@@ -30,9 +30,7 @@ def _is_number(v):
 def sample_points(sets, sample="grid", n=None, seed=0):
     """[{key: value}] of the points: the grid of all combinations of the listed values, or
     N random / Latin-hypercube points in the ranges LO,HI (integers when both ends are)."""
-    keys = [k for k, _ in sets]
-    if len(set(keys)) != len(keys):
-        raise CaseError(f"--set: a key is given twice ({', '.join(keys)})")
+    keys = _unique(sets)
     if sample not in SAMPLES:
         raise CaseError(f"--sample {sample!r}: expected one of {', '.join(SAMPLES)}")
     if sample == "grid":
@@ -60,9 +58,50 @@ def sample_points(sets, sample="grid", n=None, seed=0):
     return points
 
 
+def _unique(sets):
+    keys = [k for k, _ in sets]
+    if len(set(keys)) != len(keys):
+        raise CaseError(f"--set: a key is given twice ({', '.join(keys)})")
+    return keys
+
+
+def _kind(sample):
+    return "values" if sample == "grid" else "a range"
+
+
+def plan(source, sets=(), sample=None, n=None, seed=None):
+    """(sets, sample, n, seed) of a sweep: the case's [sweep] table, each --set replacing that
+    key's values or adding a key (after the table's), and --sample / --n / --seed replacing
+    the table's (its n and seed apply to a random or lhs sample only). None: not given."""
+    data, where, _ = read_case_data(source)
+    table = parse_sweep(data, where)
+    sets = list(sets)
+    keys = _unique(sets)
+    for key in keys:
+        if key.split(".")[0].split("[")[0] == "sweep":
+            raise CaseError(f"--set {key}: the [sweep] table is not a case key that can be swept")
+    if table is None:
+        if not sets:
+            raise CaseError(f"{where}: no [sweep] table; give the keys with --set KEY=V1,V2,...")
+        return sets, sample or "grid", n, 0 if seed is None else seed
+    chosen = sample or table.sample
+    if _kind(chosen) != _kind(table.sample):
+        for key, _ in table.sets:
+            if key not in keys:
+                raise CaseError(f"--sample {chosen}: [sweep.set] {key!r} holds {_kind(table.sample)} for "
+                                f"sample = {table.sample!r}; give --set {key}=... with {_kind(chosen)} too")
+    given = dict(sets)
+    merged = [(k, given.pop(k, v)) for k, v in table.sets] + list(given.items())
+    if chosen != "grid" and table.sample != "grid":
+        n = table.n if n is None else n
+        seed = table.seed if seed is None else seed
+    return merged, chosen, n, 0 if seed is None else seed
+
+
 def prepare(source, sets, sample="grid", n=None, seed=0):
     """(points, cases): every point validated, or one CaseError naming the first bad one."""
     data, where, title = read_case_data(source)
+    data.pop("sweep", None)   # the points are runs of the base case: the table is not theirs
     points = sample_points(sets, sample, n, seed)
     cases = [variant(data, p, where, title) for p in points]
     return points, cases

@@ -34,6 +34,7 @@ EXPECT = {
     "misspelled_key": "[plate] unknown key 'thicknes' (did you mean 'thickness'?)",
     "nan_length": "[plate] length = nan",
     "not_toml": "not valid TOML",
+    "sweep_misspelled_key": "[sweep] unknown key 'sampel' (did you mean 'sample'?)",
     "steps_over_budget": "[solver] t_end = 100000, dt = 0.002: 5e+07 time steps, more than the budget of 1e+07; "
                          "use a larger dt or a shorter t_end, or set ANCF_MAX_STEPS=50000000",
     "stiffness_underflow": "[material] E and [plate] thickness: the bending stiffness",

@@ -22,7 +22,7 @@ KEYS = sorted({k for d in BASES.values() for table in d.values() if isinstance(t
                                                        "plot", "alpha", "beta1", "beta2", "axis", "joint",
                                                        "orientation", "method", "newton", "gauss", "max_iter"})
 TABLES = ["plate", "material", "mesh", "boundary", "gravity", "load", "body", "damping", "solver", "modes",
-          "output", "title"]
+          "output", "sweep", "title"]
 # What a message must mention: a table, a key, or the environment variable of the budget.
 NAMES = TABLES + KEYS + ["ANCF_MAX_MEMORY", "ANCF_MAX_STEPS"]
 

@@ -18,7 +18,7 @@ import ancf
 from ancf.case import CaseError, read_case_data
 from ancf.cli import main
 from ancf.study import case_hash, get_key, metrics, parse_set, set_key, split_values, variant
-from ancf.sweep import prepare, sample_points, sweep
+from ancf.sweep import plan, prepare, sample_points, sweep
 
 
 
@@ -90,6 +90,72 @@ def test_the_hash_is_the_content_not_the_file(tmp_path):
     path.write_text(open(a.source).read())
     assert case_hash(ancf.load_case(path)) == case_hash(a)
     assert case_hash(variant(read_case_data("free_plate")[0], {"solver.dt": 1e-3})) != case_hash(a)
+
+
+def with_table(path, table, name="table.toml"):
+    """The case at path with a [sweep] table (TOML text) appended."""
+    out = Path(path).with_name(name)
+    out.write_text(Path(path).read_text() + "\n[sweep]\n" + table)
+    return out
+
+
+LHS_TABLE = """sample = "lhs"
+n = 5
+seed = 7
+[sweep.set]
+"material.E" = {min = 1.5e11, max = 2.3e11}
+"mesh.n1" = [2, 6]
+"""
+
+
+def test_a_sweep_table_is_the_same_sweep_as_its_command_line_and_no_part_of_a_run(tmp_path):
+    plain = short_case(tmp_path)
+    table = with_table(plain, LHS_TABLE)
+    # a run of the case is the base case: the same content hash as the file without the table
+    assert case_hash(ancf.load_case(table)) == case_hash(ancf.load_case(plain))
+    sets = [("material.E", [1.5e11, 2.3e11]), ("mesh.n1", [2, 6])]
+    assert plan(table) == (sets, "lhs", 5, 7)
+    from_table, cases = prepare(table, *plan(table))
+    from_cli, cli_cases = prepare(plain, sets, "lhs", 5, 7)
+    assert from_table == from_cli and len({p["mesh.n1"] for p in from_table}) > 1
+    assert [case_hash(c) for c in cases] == [case_hash(c) for c in cli_cases]
+    # --set replaces a key's values or adds a key; --sample / --n / --seed replace the table's
+    assert plan(table, [("mesh.n1", [3, 4]), ("solver.dt", [1e-3, 2e-3])], n=3) == (
+        [("material.E", [1.5e11, 2.3e11]), ("mesh.n1", [3, 4]), ("solver.dt", [1e-3, 2e-3])], "lhs", 3, 7)
+    assert plan(table, [("material.E", [1.9e11]), ("mesh.n1", [2, 3])], "grid") == (
+        [("material.E", [1.9e11]), ("mesh.n1", [2, 3])], "grid", None, 0)
+    with pytest.raises(CaseError, match=r"--sample grid: \[sweep.set\] 'mesh.n1' holds a range"):
+        plan(table, [("material.E", [1.9e11])], "grid")
+    with pytest.raises(CaseError, match="no \\[sweep\\] table; give the keys with --set"):
+        plan(plain)
+
+
+@pytest.mark.parametrize("table, message", [
+    ('sampel = "lhs"\n', "[sweep] unknown key 'sampel' (did you mean 'sample'?); allowed keys: sample, n, seed, set"),
+    ('sample = "lsh"\n', "[sweep] sample = 'lsh': expected one of 'grid', 'random', 'lhs' (did you mean 'lhs'?)"),
+    ('n = 4\n[sweep.set]\n"mesh.n1" = [2]\n', "[sweep] n = 4: n is for sample = 'random' or 'lhs'"),
+    ('sample = "random"\n[sweep.set]\n"mesh.n1" = [2, 3]\n', "[sweep] missing required key 'n'"),
+    ('sample = "lhs"\nn = 0\n[sweep.set]\n"mesh.n1" = [2, 3]\n', "[sweep] n = 0: expected an integer ≥ 1"),
+    ("", "[sweep] missing required key 'set'"),
+    ('[sweep.set]\n"material.E" = 1.9e11\n', '[sweep.set] "material.E" = 190000000000.0: a grid takes a list of values'),
+    ('sample = "lhs"\nn = 3\n[sweep.set]\n"material.E" = [2e11, 1e11]\n',
+     '[sweep.set] "material.E" = [200000000000.0, 100000000000.0]: sample = \'lhs\' takes a range [lo, hi]'),
+    ('sample = "lhs"\nn = 3\n[sweep.set]\n"material.E" = {min = 1e11, top = 2e11}\n',
+     "[sweep.set] \"material.E\" unknown key 'top'; allowed keys: min, max"),
+    ('[sweep.set]\n"material..E" = [1e11]\n', "[sweep.set] key 'material..E': '' is not a name"),
+    ('[sweep.set]\n"sweep.n" = [1]\n', '[sweep.set] "sweep.n" = [1]: name a key of the case\'s other tables'),
+    ('[sweep.set]\n"material.EE" = [1e11]\n', "with material.EE = 100000000000.0: [material] unknown key 'EE'"),
+])
+def test_a_bad_sweep_table_gets_one_line_naming_the_key_and_exit_2(tmp_path, capsys, table, message):
+    path = with_table(short_case(tmp_path), table)
+    out = tmp_path / "o"
+    assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith(f"ancf sweep: {path}") and message in err[0], err
+    assert not out.exists()
+    if "[sweep" in message:       # the table is validated by every command, a run too
+        assert main(["run", str(path), "--out", str(out), "--quiet"]) == 2
+        assert message in capsys.readouterr().err and not out.exists()
 
 
 # --------------------------------------------------------------------------- on a cluster
@@ -193,3 +259,21 @@ def test_a_sweep_on_a_dask_scheduler_and_two_workers_started_by_hand(tmp_path):
                 p.wait(20)
             except subprocess.TimeoutExpired:
                 p.kill()
+
+
+def test_a_sweep_table_on_two_workers_runs_what_the_set_command_runs(tmp_path):
+    plain = short_case(tmp_path, t_end=0.05)
+    table = with_table(plain, '[sweep.set]\n"material.E" = [1.5e11, 2.3e11]\n"mesh.n1" = [2, 3]\n')
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(table), "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    first = rows(out / "sweep.csv")
+    assert [(float(r["material.E"]), int(r["mesh.n1"])) for r in first] == [
+        (1.5e11, 2), (1.5e11, 3), (2.3e11, 2), (2.3e11, 3)]
+    assert json.loads((out / "summary.json").read_text())["ran"] == 4
+    # the same sweep by --set on the file without the table: the same runs, so all reused
+    assert main(["sweep", str(plain), "--set", "material.E=1.5e11,2.3e11", "--set", "mesh.n1=2,3",
+                 "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert (s["reused"], s["ran"], s["ok"]) == (4, 0, 4)
+    assert rows(out / "sweep.csv") == first
+    assert float(first[0]["z1_final"]) < float(first[2]["z1_final"]) < 0     # a softer plate sags more
