@@ -128,6 +128,8 @@ def test_a_sweep_table_is_the_same_sweep_as_its_command_line_and_no_part_of_a_ru
         plan(table, [("material.E", [1.9e11])], "grid")
     with pytest.raises(CaseError, match="no \\[sweep\\] table; give the keys with --set"):
         plan(plain)
+    with pytest.raises(CaseError, match=r"--set sweep.n: the \[sweep\] table is not a case key"):
+        plan(table, [("sweep.n", [2, 3])])
 
 
 @pytest.mark.parametrize("table, message", [
