@@ -11,13 +11,27 @@ The Python API does everything the command line does:
 """
 __version__ = "0.1.0"
 
-from ancf.case import CaseError, Damping, bundled_cases, load_case, parse_case  # noqa: E402
-from ancf.commands import modes, run, simulate, static  # noqa: E402
-from ancf.dynamic import Integrator  # noqa: E402
-from ancf.element import PlateElement  # noqa: E402
-from ancf.model import PlateModel  # noqa: E402
-from ancf.solvers import SimulationError, natural_modes, solve_static  # noqa: E402
+import importlib
 
-__all__ = ["CaseError", "Damping", "Integrator", "PlateElement", "PlateModel", "SimulationError",
-           "bundled_cases", "load_case", "modes", "natural_modes", "parse_case", "run", "simulate",
-           "solve_static", "static"]
+# Where each public name lives. They are imported on first use (PEP 562), so that `import
+# ancf` and `ancf generate` work before the generated kernels are built (the case and the
+# models read them at import).
+_PUBLIC = {
+    "CaseError": "case", "Damping": "case", "bundled_cases": "case", "load_case": "case",
+    "parse_case": "case", "modes": "commands", "run": "commands", "simulate": "commands",
+    "static": "commands", "Integrator": "dynamic", "PlateElement": "element", "PlateModel": "model",
+    "SimulationError": "solvers", "natural_modes": "solvers", "solve_static": "solvers",
+}
+__all__ = sorted(_PUBLIC)
+
+
+def __getattr__(name):
+    if name not in _PUBLIC:
+        raise AttributeError(f"module 'ancf' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"ancf.{_PUBLIC[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_PUBLIC))

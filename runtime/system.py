@@ -61,6 +61,10 @@ class System(Protocol):
     def damping_power(self, v) -> float:
         """Q_dᵀ v of the damping forces at velocity v."""
 
+    def increment_weights(self) -> np.ndarray:
+        """Per coordinate, the length that turns it into a displacement (m), so that a Newton
+        increment's norm is in metres."""
+
     def position_coordinates(self) -> np.ndarray:
         """Indices in q of positions (not slopes or orientations), for error control."""
 

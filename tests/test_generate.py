@@ -59,6 +59,28 @@ def test_check_reports_a_stale_file_with_a_diff(tmp_path, spec_cache):
     assert gen.generate(ROOT, check=True, log=lines.append) == 0
 
 
+# `ancf generate` is how the kernels come to exist: it must start without them.
+_WITHOUT_KERNELS = """
+import sys, importlib.abc
+class Missing(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name in ("ancf.generated.plate_kernels", "ancf.generated.multibody_kernels", "ancf.stepper"):
+            raise ImportError(f"no module named {name!r} (not built)")
+sys.meta_path.insert(0, Missing())
+from ancf.cli import main
+code = main(["generate", "--check"])
+print(sorted(m for m in sys.modules if m.startswith("ancf")))
+sys.exit(code)
+"""
+
+
+def test_generate_starts_without_the_compiled_kernels():
+    done = subprocess.run([sys.executable, "-c", _WITHOUT_KERNELS], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "generated/ is fresh" in done.stdout
+    assert "'ancf.case'" not in done.stdout and "'ancf.generated.plate_kernels'" not in done.stdout
+
+
 def test_every_generated_file_is_stamped():
     for name in gen.TEMPLATES:
         head = (ROOT / "generated" / name).read_text().splitlines()[:6]
