@@ -5,7 +5,7 @@ from pathlib import Path
 
 
 def _generate(args):
-    from ancf.generate import GenerateError, generate
+    from ancf.derive.generate import GenerateError, generate
     options = {}
     if args.curvature:
         options["curvature_normalization"] = args.curvature

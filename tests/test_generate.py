@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancf import generate as gen
+from ancf.derive import generate as gen
 from ancf.generated import multibody_kernels, plate_kernels
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,8 +1,9 @@
-"""`ancf generate`: re-derive, re-render and rebuild the kernels in generated/.
+"""`ancf generate`: derive → spec → render → stamp → check, and rebuild the kernels in generated/.
 
-The only runtime module that touches SymPy and Jinja2, and only when called: the derived
-spec is plain data, cached on disk under a key of the derive/ sources, the options and the
-SymPy version, so a re-render after a template change costs no derivation.
+The pipeline's driver. Importing it needs neither SymPy nor Jinja2 (nor the compiled
+kernels): they are imported when called, so a plain install can say what is missing. The
+derived spec is plain data, cached on disk under a key of the derive/ sources, the options
+and the SymPy version, so a re-render after a template change costs no derivation.
 """
 import difflib
 import functools
