@@ -22,9 +22,6 @@ TEMPLATES = {"plate_kernels.pyx": ("plate_kernels.pyx.jinja", "kernels"),
              "multibody_kernels.pyx": ("multibody_kernels.pyx.jinja", "multibody"),
              "__init__.py": ("init.py.jinja", None)}
 OPTIONS_FILE = "formulation.json"
-MAX_GAUSS = 10
-# Component pairs (c, cc), c <= cc, of the symmetric tangent that the element loop computes.
-COMPONENT_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
 class GenerateError(RuntimeError):
@@ -109,8 +106,7 @@ def render(root, options=None, log=print):
         digest = hashlib.sha256(b"".join(sources) + json.dumps([spec, SIGNATURES], sort_keys=True).encode()
                                 ).hexdigest()
         files[out] = env.get_template(template).render(
-            template=template, digest=digest, ops=ops_of[group] if group else ops,
-            max_gauss=MAX_GAUSS, pairs=COMPONENT_PAIRS, **SIGNATURES, **spec)
+            template=template, digest=digest, ops=ops_of[group] if group else ops, **SIGNATURES, **spec)
     files[OPTIONS_FILE] = json.dumps({"options": options, "operations": ops}, indent=2, sort_keys=True) + "\n"
     return files
 

@@ -9,6 +9,11 @@ from . import energy, hermite, mass, rigid, strain, van_der_pol
 from .printer import KernelPrinter, flop_count
 
 DEFAULT_OPTIONS = {"curvature_normalization": "cubed"}
+# The element loop's stack buffers hold up to this many Gauss points along each side.
+MAX_GAUSS = 10
+# Component pairs (c, cc), c <= cc, of the symmetric tangent's 3×3 blocks: the element loop
+# computes these and mirrors the rest.
+COMPONENT_PAIRS = tuple((c, c) for c in range(3)) + tuple((c, cc) for c in range(3) for cc in range(c + 1, 3))
 
 
 def pointwise(name, args, outputs, slots, doc):
@@ -193,6 +198,9 @@ def plate_spec(options=None, workers=1):
         "n_params": 5,
         "orders": [list(o) for o in hermite.LOCAL_VECTOR_ORDERS],
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
+        "max_gauss": MAX_GAUSS,
+        "pairs": [list(p) for p in COMPONENT_PAIRS],
+        "buffers": element_loop(),
         "kernels": {k["name"]: k for k in groups["kernels"]},
         "multibody": {name: multibody[name] for name in order["multibody"]},
         "orientations": [{"kind": kind, "suffix": sfx, "n": n} for kind, (sfx, n) in ORIENTATIONS.items()],
@@ -202,6 +210,14 @@ def plate_spec(options=None, workers=1):
                       "cubic_coefficient": _fraction(van_der_pol.cubic_coefficient()),
                       "drag_ratio": _fraction(van_der_pol.drag_ratio())},
     }
+
+
+def element_loop():
+    """The sizes of the element loop's buffers, named for the template: N[d][k] (B = N ⊗ I3
+    at a point), HB[d][pair][l], and the tangent Kl[k][pair][l] in rows of `pair_row`."""
+    shape, vectors, pairs = hermite.N_SHAPE, len(hermite.LOCAL_VECTOR_ORDERS), len(COMPONENT_PAIRS)
+    return {"n_shape": shape, "n_vectors": vectors, "pair_row": pairs * shape,
+            "N": vectors * shape, "HB": vectors * pairs * shape, "Kl": shape * pairs * shape}
 
 
 def _fraction(r):

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 3658f9f19fa9a08b08d9350879b534e5748a6e0aea684711a0df3d970d16ac2a
+# inputs: sha256 0a6236d0c38c5b1b0468dacfb3f01f89d3f49db7e684fbd6993a83b893e4f3cc
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).

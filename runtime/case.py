@@ -26,6 +26,7 @@ import tomllib
 # The allowed values of each concept, from the module that implements it.
 from ancf.damping import DAMPING_MODELS, DAMPING_PARAMS
 from ancf.dynamic import METHODS, NEWTON
+from ancf.element import MAX_GAUSS
 from ancf.mesh import EDGES
 from ancf.model import BOUNDARY_TYPES
 from ancf.multibody import JOINTS, ORIENTATIONS
@@ -606,7 +607,7 @@ def _solver(data) -> Solver:
                                 "(below that round-off cannot meet it; a tol near 1 accepts "
                                 "a step that has not moved)"),
                   t.integer("max_iter", default=d.max_iter),
-                  t.integer("gauss", default=d.gauss, lo=2, hi=10),
+                  t.integer("gauss", default=d.gauss, lo=2, hi=MAX_GAUSS),
                   *_error_control(t, dt, t_end))
 
 

@@ -4,6 +4,7 @@ import numpy as np
 from ancf.generated import plate_kernels as _k
 
 N_DOF = 48
+MAX_GAUSS = _k.MAX_GAUSS   # Gauss points per side that the element loop holds (the spec's)
 
 
 def _array(name, x, trailing):
@@ -26,8 +27,8 @@ def beam_table(points, length):
 
 def gauss_rule(n, length):
     """Gauss–Legendre points and weights on [0, length]."""
-    if not 1 <= n <= _k.MAX_GAUSS:
-        raise ValueError(f"gauss = {n}: expected an integer from 1 to {_k.MAX_GAUSS}")
+    if not 1 <= n <= MAX_GAUSS:
+        raise ValueError(f"gauss = {n}: expected an integer from 1 to {MAX_GAUSS}")
     x, w = np.polynomial.legendre.leggauss(n)
     return (x + 1) * length / 2, w * length / 2
 
