@@ -1,6 +1,6 @@
 """What tests and benchmarks share (ancf.testing): the independent NumPy oracle of the
-element, used as test oracle and benchmark baseline, and the Kirchhoff (BFS) stiffness it
-is checked against.
+element, used as test oracle and benchmark baseline, the Kirchhoff (BFS) stiffness it is
+checked against, a rotation matrix, and the cantilever strip the dynamics tests run.
 
 The 48-coordinate ANCF thin plate element of Yoo et al. (2004): strain energy, elastic
 force and tangent stiffness, written by hand in plain, vectorised NumPy (no SymPy, no
@@ -65,6 +65,8 @@ import numpy as np
 __all__ = [
     "ReferencePlateElement",
     "bfs_bending_stiffness",
+    "rotation",
+    "strip",
     "energy_density",
     "energy_density_gradient",
     "energy_density_hessian",
@@ -498,3 +500,18 @@ def bfs_bending_stiffness(a, b, E, nu, h, ng=6):
     Dm = E * h**3 / (12 * (1 - nu**2)) * np.array([[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]])
     wts = 0.25 * a * b * np.outer(wg, wg)
     return np.einsum("xy,xyak,ab,xybl->kl", wts, Bk, Dm, Bk)
+
+
+def rotation(axis, angle):
+    """The rotation by `angle` (rad) about `axis` (any length), by Rodrigues' formula."""
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def strip(n1=4, gravity=(0.0, 0.0, -1e-3), damping=None):
+    """The paper's steel strip (Table II: 0.4 m × 0.02 m × 0.4 mm, ρ = 7554 kg/m³, E = 189 GPa,
+    ν = 0) clamped at p1 = 0, in n1 × 1 elements: the cantilever of the dynamics tests."""
+    from ancf.model import PlateModel  # the compiled kernels: not needed by the oracle above
+    return PlateModel(0.4, 0.02, 4e-4, n1, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
+                      gravity=gravity, damping=damping)

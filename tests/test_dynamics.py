@@ -5,13 +5,8 @@ from signals import period
 
 from ancf.case import Damping
 from ancf.dynamic import Integrator, coefficients
-from ancf.model import PlateModel
 from ancf.solvers import natural_modes
-
-
-def strip(g=-1e-3, damping=None):
-    return PlateModel(0.4, 0.02, 4e-4, 4, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                      gravity=(0, 0, g), damping=damping)
+from ancf.testing import strip
 
 
 def integrate(model, dt, steps, **kw):
@@ -56,7 +51,7 @@ def test_numerical_damping_dissipates_high_frequencies_only(method, rho):
 
 def test_air_drag_energy_balance():
     d = Damping("quadratic", alpha1=0.53, alpha2=3.61)
-    m = strip(g=-9.81, damping=d)
+    m = strip(gravity=(0, 0, -9.81), damping=d)
     _, _, z, energy = integrate(m, 2e-3, 300, rho_inf=1.0, tol=1e-10)
     dissipated = energy[-1]["dissipated"]
     assert dissipated > 0
@@ -74,7 +69,7 @@ def test_coefficients_are_second_order_and_unconditionally_stable(method, rho):
 
 
 def test_newton_failure_names_the_time_the_residual_and_what_to_try():
-    m = strip(g=-9.81)
+    m = strip(gravity=(0, 0, -9.81))
     integ = Integrator(m, 0.05, max_iter=1, tol=1e-14)
     with pytest.raises(Exception, match=r"t = 0 -> 0.00625 s: residual .* try a smaller \[solver\] dt"):
         integ.advance(integ.initial_state(), 0.05)
@@ -85,8 +80,7 @@ def test_modes_about_a_static_state_match_small_vibrations_about_it():
     # state is stiffer. The integrator, started on the static state with a small push in
     # the first mode, oscillates with the modal solver's period about that state.
     from ancf.solvers import solve_static
-    m = PlateModel(0.4, 0.02, 4e-4, 4, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                   gravity=(200.0, 0, 0))
+    m = strip(gravity=(200.0, 0, 0))
     flat = natural_modes(m, 1).frequencies_hz[0]
     us = solve_static(m).u
     modal = natural_modes(m, 1, us)

@@ -3,16 +3,15 @@ import numpy as np
 import pytest
 
 from ancf.dynamic import Integrator, StepControl
-from ancf.model import PlateModel
 from ancf.solvers import natural_modes, single_thread_blas
+from ancf.testing import strip
 
 
 def modal_run(tol, periods=1.0):
     # A clamped strip vibrating in its first mode, 10 µm at the tip, without gravity: the
     # linear solution is q0 + A φ cos ωt. ρ∞ = 0.9 damps the membrane modes that round-off
     # and the (tiny) nonlinearity excite, which the estimate would otherwise see.
-    m = PlateModel(0.4, 0.02, 4e-4, 4, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                   gravity=(0, 0, 0))
+    m = strip(gravity=(0, 0, 0))
     mode = natural_modes(m, 1)
     omega, phi = 2 * np.pi * mode.frequencies_hz[0], mode.shapes[0]
     P = m.point_matrix([(0.4, 0.01)])

@@ -125,14 +125,8 @@ def test_compiled_element_matches_the_numpy_oracle(element):
     assert rel(element.energy(e), oracle.energy(e)) < 1e-11
 
 
-def rotation(axis, angle):
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
-
-
 def test_rigid_motion_stores_no_energy(element):
-    R = rotation([0.3, -1.0, 0.7], 1.3)
+    R = ref.rotation([0.3, -1.0, 0.7], 1.3)
     moved = flat().reshape(16, 3) @ R.T
     values = [kk for kk in range(16) if hermite.node_of(kk)[1] == 0]
     moved[values] += [0.5, -0.2, 1.0]

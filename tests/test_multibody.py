@@ -5,8 +5,8 @@ from signals import period
 
 from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
-from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
+from ancf.testing import strip
 
 rng = np.random.default_rng(11)
 
@@ -51,8 +51,7 @@ def test_body_inertia_force_is_eulers_equations_in_euler_parameters():
 
 
 def strip_with_mass(joint="fixed", offset=(0.0, 0.0, 0.0), inertia=(1e-10, 1e-10, 1e-10), g=-1e-3, mass=0.26):
-    plate = PlateModel(0.4, 0.02, 4e-4, 4, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                       gravity=(0, 0, g))
+    plate = strip(gravity=(0, 0, g))
     body = RigidBody(mass, inertia, tuple(np.array([0.4, 0.01, 0.0]) + offset), (0.4, 0.01), joint, offset)
     return Mechanism(plate, [body])
 

@@ -5,6 +5,7 @@ import pytest
 from ancf.case import Damping, EdgeLoad, PointLoad, PressureLoad
 from ancf.model import PlateModel
 from ancf.solvers import natural_modes, solve_static
+from ancf.testing import strip
 
 E, NU, H, RHO = 2.1e11, 0.3, 0.01, 7800
 D = E * H**3 / (12 * (1 - NU**2))
@@ -53,8 +54,7 @@ def test_cantilever_square_plate_frequencies_match_leissa():
 
 def test_strip_with_the_papers_data_matches_euler_bernoulli():
     # Table II: E = 189 GPa, ρ = 7554 kg/m³, h = 0.4 mm, l = 0.4 m; eq. 37 with β1 = 1.875.
-    m = PlateModel(0.4, 0.02, 4e-4, 8, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
-                   gravity=(0, 0, 0))
+    m = strip(n1=8, gravity=(0, 0, 0))
     f1 = natural_modes(m, 1).frequencies_hz[0]
     euler_bernoulli = 1.8751**2 * np.sqrt(189e9 * 4e-4**2 / 12 / (7554 * 0.4**4)) / (2 * np.pi)
     assert abs(euler_bernoulli / 2.02 - 1) < 0.005

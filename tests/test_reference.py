@@ -26,12 +26,6 @@ def _random_q(rng, n):
     return Q.reshape(n, 15)
 
 
-def _rotation(axis, angle):
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
-
-
 def _skew(x):
     return np.array([[0, -x[2], x[1]], [x[2], 0, -x[0]], [-x[1], x[0], 0]])
 
@@ -154,7 +148,7 @@ def test_rigid_body_motion(normalization):
     rng = np.random.default_rng(5)
     el = ref.ReferencePlateElement(A, B, H, ref.rigidities(E_MOD, NU, H),
                                    normalization=normalization)
-    R = _rotation(rng.standard_normal(3), 1.0)
+    R = ref.rotation(rng.standard_normal(3), 1.0)
     t = np.array([0.3, -1.2, 0.7])
     e0 = ref.flat_element(A, B, origin=(0.1, -0.05))[None]
 
