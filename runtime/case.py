@@ -18,7 +18,7 @@ import numbers
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Optional, Union
+from typing import Any, ClassVar, Mapping, Optional, Union
 
 import numpy as np
 import tomllib
@@ -91,10 +91,7 @@ class EdgeLoad:
     """Dead line load along an edge (N/m)."""
     edge: str
     force_per_length: Vec3
-
-    @property
-    def kind(self) -> str:
-        return "edge"
+    kind: ClassVar[str] = "edge"
 
 
 @dataclass(frozen=True)
@@ -102,20 +99,14 @@ class PointLoad:
     """Dead point force (N) at material point (p1, p2)."""
     point: Vec2
     force: Vec3
-
-    @property
-    def kind(self) -> str:
-        return "point"
+    kind: ClassVar[str] = "point"
 
 
 @dataclass(frozen=True)
 class PressureLoad:
     """Dead surface pressure (N/m²) acting along −z."""
     pressure: float
-
-    @property
-    def kind(self) -> str:
-        return "pressure"
+    kind: ClassVar[str] = "pressure"
 
 
 @dataclass(frozen=True)

@@ -170,19 +170,27 @@ def _plt():
     return plt
 
 
+def _label(ax, xlabel, title, **title_style):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("z (m)")
+    ax.set_title(title, **title_style)
+    ax.grid(True, alpha=0.3)
+
+
+def _save(plt, fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def _tip_figure(path, t, pos, labels):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 3.6))
     for i, lab in enumerate(labels):
         ax.plot(t, pos[:, i, 2], label=lab)
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("z (m)")
-    ax.set_title("Fig. 14: loaded plate, the free edge (6 × 2)")
-    ax.grid(True, alpha=0.3)
+    _label(ax, "t (s)", "Fig. 14: loaded plate, the free edge (6 × 2)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 def _path_figure(path, pos, labels):
@@ -192,15 +200,10 @@ def _path_figure(path, pos, labels):
         axes[0].plot(pos[:, i, 0], pos[:, i, 2], label=lab)
         axes[1].plot(pos[:, i, 1], pos[:, i, 2])
     for ax, (h, name) in zip(axes, (("x", "side"), ("y", "front"))):
-        ax.set_xlabel(f"{h} (m)")
-        ax.set_ylabel("z (m)")
-        ax.set_title(f"Fig. 8: paths, {name} view", fontsize=10)
-        ax.grid(True, alpha=0.3)
+        _label(ax, f"{h} (m)", f"Fig. 8: paths, {name} view", fontsize=10)
     axes[0].set_aspect("equal", adjustable="datalim")
     axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 def _decay_figure(path, t, z, tp, A, vdp):
@@ -214,11 +217,6 @@ def _decay_figure(path, t, z, tp, A, vdp):
     ax.plot(t[sel], centre + env[sel], "k--", lw=0.8,
             label=f"Van der Pol: β1 = {vdp.beta1:.3f}, β2 = {vdp.beta2:.3f}")
     ax.plot(t[sel], centre - env[sel], "k--", lw=0.8)
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("z (m)")
-    ax.set_title("Fig. 13: free plate with air drag")
-    ax.grid(True, alpha=0.3)
+    _label(ax, "t (s)", "Fig. 13: free plate with air drag")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(plt, fig, path)

@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+from pathlib import Path
 
 import pytest
 import tomllib
@@ -104,78 +105,9 @@ def test_all_sections():
 
 # --------------------------------------------------------------------------- mistakes
 
-BAD = [
-    # wrong types
-    (toml(solver='dt = "abc"'), r"\[solver\] dt = 'abc': expected a positive number"),
-    (toml(mesh="n1 = 2.0\nn2 = 2"), r"\[mesh\] n1 = 2\.0: expected an integer ≥ 1"),
-    (toml(plate="length = true\nwidth = 0.2\nthickness = 0.0004"),
-     r"\[plate\] length = True: expected a positive number"),
-    (toml(gravity="g = [0, -9.81]"), r"\[gravity\] g = \[0, -9\.81\]: expected a list of 3 numbers"),
-    (toml(output='plot = "yes"'), r"\[output\] plot = 'yes': expected true or false"),
-    # unknown keys and tables, missing keys
-    (toml(plate="length = 0.4\nwidth = 0.2\nthicknes = 0.0004"),
-     r"\[plate\] unknown key 'thicknes' \(did you mean 'thickness'\?\); "
-     r"allowed keys: length, width, thickness"),
-    (toml(solver="dt = 1e-3\nsteps = 3"), r"\[solver\] unknown key 'steps'.*allowed keys: method, dt, t_end"),
-    (toml(extra="[outputs]\nvtk_every = 1\n"),
-     r"unknown table \[outputs\] \(did you mean \[output\]\?\); allowed tables: \[plate\], \[material\]"),
-    (toml(extra='[[loads]]\npressure = 1\n'), r"unknown table \[\[loads\]\] \(did you mean \[\[load\]\]\?\)"),
-    (toml(plate="length = 0.4\nwidth = 0.2"), r"\[plate\] missing required key 'thickness'"),
-    (toml(plate=None), r"missing table \[plate\]"),
-    (toml(extra='[boundary]\nedge = "p1=0"\ntype = "clamped"\n'), r"write \[\[boundary\]\]"),
-    # values out of range
-    (toml(plate="length = 0\nwidth = 0.2\nthickness = 0.0004"), r"\[plate\] length = 0: expected a positive number"),
-    (toml(plate="length = 0.4\nwidth = -0.2\nthickness = 0.0004"), r"\[plate\] width = -0\.2: expected a positive number"),
-    (toml(material="density = 7554\nE = 189e9\nnu = 0.7"), r"\[material\] nu = 0\.7: must satisfy -1 < nu < 0\.5"),
-    (toml(material="density = 7554\nE = 189e9\nnu = -1"), r"\[material\] nu = -1: must satisfy -1 < nu < 0\.5"),
-    (toml(material="density = 1\nE11 = 1e9\nE22 = 4e9\nG12 = 1e9\nnu12 = 0.6"),
-     r"\[material\] nu12 = 0\.6: must satisfy 1 - nu12² E22/E11 > 0"),
-    (toml(material="density = 7554\nE = 189e9\nnu = 0.3\nE11 = 1e9"),
-     r"\[material\] mixes isotropic keys \(E, nu\) with orthotropic keys \(E11\)"),
-    (toml(material="density = 7554\nE = 189e9"), r"\[material\] missing required key 'nu'"),
-    (toml(material="density = 1\nE11 = 1e9\nE22 = 4e9\nnu12 = 0.3"), r"\[material\] missing required key 'G12'"),
-    (toml(output="points = [[0.5, 0.1]]"),
-     r"\[output\] points #1 = \[0\.5, 0\.1\]: point \(0\.5, 0\.1\) is outside the plate; "
-     r"need 0 ≤ p1 ≤ 0\.4 and 0 ≤ p2 ≤ 0\.2"),
-    (toml(extra="[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.2, -0.01]\n"),
-     r"\[\[body\]\] #1 attach = \[0\.2, -0\.01\]: point .* outside the plate"),
-    (toml(extra="[[load]]\npoint = [1, 1]\nforce = [0, 0, 1]\n"), r"\[\[load\]\] #1 point = \[1, 1\]: .*outside"),
-    (toml(extra='[[boundary]]\nedge = "p1=L"\ntype = "clamped"\n'),
-     r"\[\[boundary\]\] #1 edge = 'p1=L': expected one of 'p1=0', 'p1=a', 'p2=0', 'p2=b'"),
-    (toml(extra='[[load]]\nedge = "x=0"\nforce_per_length = [0, 0, 1]\n'), r"\[\[load\]\] #1 edge = 'x=0': expected one of"),
-    (toml(extra='[[boundary]]\nedge = "p1=0"\ntype = "pinned"\n'), r"type = 'pinned': expected one of 'clamped', 'simply-supported'"),
-    (toml(extra='[[boundary]]\nedge = "p1=0"\ntype = "clamped"\n[[boundary]]\nedge = "p1=0"\ntype = "simply-supported"\n'),
-     r"\[\[boundary\]\] #2 edge = 'p1=0': edge 'p1=0' already has a boundary condition in \[\[boundary\]\] #1"),
-    # solver
-    (toml(solver="dt = 0"), r"\[solver\] dt = 0: expected a positive number"),
-    (toml(solver="dt = -1e-3"), r"\[solver\] dt = -0\.001: expected a positive number"),
-    (toml(solver="dt = 1e-2\nt_end = 1e-3"), r"\[solver\] t_end = 0\.001: must be ≥ dt = 0\.01"),
-    (toml(solver='method = "newmark"'), r"\[solver\] method = 'newmark': expected one of 'generalized-alpha', 'hht-alpha'"),
-    (toml(solver="rho_inf = 1.5"), r"\[solver\] rho_inf = 1\.5: expected a number in \[0, 1\]"),
-    (toml(solver="gauss = 11"), r"\[solver\] gauss = 11: expected an integer from 2 to 10"),
-    # damping
-    (toml(damping='model = "viscous"'),
-     r"\[damping\] model = 'viscous': expected one of 'none', 'mass-proportional', 'quadratic', 'quadratic-mass'"),
-    (toml(damping='model = "quadratic"\nalpha1 = 0.5\nalpha2 = 1\nbeta1 = 0.1'),
-     r"\[damping\] beta1 = 0\.1: beta1 belongs to model 'quadratic-mass', but model = 'quadratic' "
-     r"\(which takes alpha1, alpha2\)"),
-    (toml(damping="alpha = 0.1"), r"\[damping\] alpha = 0\.1: alpha belongs to model 'mass-proportional', but model = 'none'"),
-    (toml(damping='model = "quadratic"\nalpha1 = 0.5'), r"\[damping\] missing required key 'alpha2'"),
-    (toml(damping='model = "mass-proportional"\nalpha = -1'), r"\[damping\] alpha = -1: expected a number ≥ 0"),
-    # loads and bodies
-    (toml(extra="[[load]]\npressure = 1\npoint = [0.1, 0.1]\nforce = [0, 0, 1]\n"),
-     r"\[\[load\]\] #1 mixes a point force \(point, force\) and a surface pressure \(pressure\); "
-     r"each \[\[load\]\] is exactly one of: edge \+ force_per_length, point \+ force, or pressure"),
-    (toml(extra="[[load]]\npoint = [0.1, 0.1]\n"), r"\[\[load\]\] #1 missing required key 'force'"),
-    (toml(extra="[[body]]\nmass = 1\ninertia = [1, 0, 1]\nattach = [0.1, 0.1]\n"),
-     r"\[\[body\]\] #1 inertia = \[1, 0, 1\]: expected 3 positive principal moments"),
-    (toml(extra='[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.1, 0.1]\njoint = "revolute"\naxis = [0, 0, 0]\n'),
-     r"\[\[body\]\] #1 axis = \[0, 0, 0\]: expected a non-zero vector"),
-    (toml(extra="[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.1, 0.1]\naxis = [0, 1, 0]\n"),
-     r"axis is only used with joint = 'revolute'"),
-    (toml(extra='[[body]]\nmass = 1\ninertia = [1, 1, 1]\nattach = [0.1, 0.1]\norientation = "quaternion"\n'),
-     r"\[\[body\]\] #1 orientation = 'quaternion'.*euler-parameters.*cardan"),
-]
+# one mistake a row: the table, its body (none: left out) and the message expected
+BAD_ROWS = tomllib.loads((Path(__file__).parent / "bad_input.toml").read_text(encoding="utf-8"))["bad"]
+BAD = [(toml(**{row["table"]: row.get("body")}), row["message"]) for row in BAD_ROWS]
 
 
 @pytest.mark.parametrize("text, message", BAD, ids=[m[:40] for _, m in BAD])
