@@ -10,11 +10,13 @@ from Cython.Build import cythonize
 from setuptools import Extension, setup
 
 cflags = shlex.split(os.environ.get("ANCF_CFLAGS", "-O3 -march=native")) + ["-fopenmp"]
-# Module -> source: the generated kernels, and the compiled step that calls them.
+# Module -> source: the generated kernels, the compiled step and the Python wrappers that call them.
 SOURCES = {"plate_kernels": "generated/plate_kernels.pyx",
            "multibody_kernels": "generated/multibody_kernels.pyx",
-           "stepper": "runtime/stepper.pyx"}
-PACKAGE = {"plate_kernels": "ancf.generated", "multibody_kernels": "ancf.generated", "stepper": "ancf"}
+           "stepper": "runtime/stepper.pyx",
+           "kernels": "runtime/kernels.pyx"}
+PACKAGE = {"plate_kernels": "ancf.generated", "multibody_kernels": "ancf.generated", "stepper": "ancf",
+           "kernels": "ancf"}
 extensions = [
     Extension(f"{PACKAGE[name]}.{name}", [SOURCES[name]], extra_compile_args=cflags,
               extra_link_args=["-fopenmp"])

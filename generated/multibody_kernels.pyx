@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 13069cbb8c0cf43c0be9b798dae1fbef19832fc4395666583652897155268ba8
+# inputs: sha256 1af0749ef2b33daedb3d763502a32dcd618411958ac5bf3d712ed8d371b5ba44
 # operations: body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.
@@ -9,14 +9,17 @@
 Bodies are described by their centre of mass and Euler parameters p (functions without a
 suffix) or Cardan angles α (suffix _cardan); joints by the plate's position and slopes at
 the attachment point and the body's coordinates, x = (r_i, τ1, τ2, r_j, p or α). Calling convention: inputs, then caller-allocated outputs.
+The functions are exported as capsules named by their C signatures; ancf.kernels wraps them
+for Python with shape checks.
 """
 from cpython.pycapsule cimport PyCapsule_New
 from libc.math cimport cos, sin, sqrt
 
 JOINT_ROWS = 11
-# The rows of the joint kernel each joint uses, and the coordinates of each orientation.
+# The rows of the joint kernel each joint uses; the kernel suffix and coordinates of each orientation.
 JOINT_ROW_GROUPS = { "fixed": (0, 1, 2, 3, 4, 5,), "spherical": (8, 9, 10,), "revolute": (8, 9, 10, 6, 7,) }
 JOINTS = tuple(JOINT_ROW_GROUPS)
+ORIENTATION_SUFFIXES = { "euler-parameters": "", "cardan": "_cardan" }
 ORIENTATION_SIZES = { "euler-parameters": 4, "cardan": 3 }
 OPERATIONS = { "body_inertia": 836, "body_frame": 78, "joint": 2040, "body_inertia_cardan": 2701, "body_frame_cardan": 104, "joint_cardan": 2137 }
 cdef inline void _body_inertia(const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa) noexcept nogil:
@@ -1878,104 +1881,17 @@ cdef inline void _joint_cardan(const double* x, const double* c, double* phi, do
     Jx[164] = c[0]*t42 + c[1]*t236
 
 
-def _expect(name, shape, expected):
-    if tuple(shape) != tuple(expected):
-        raise ValueError(f"{name}: expected shape {tuple(expected)}, got {tuple(shape)}")
-
-
-# The body and joint kernels as C functions for the compiled step path (ancf.stepper).
+# The body and joint kernels as C functions, for the compiled step (ancf.stepper) and the
+# shape-checked Python wrappers (ancf.kernels).
 BODY_INERTIA = PyCapsule_New(<void*>_body_inertia, b"void (const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa)", NULL)
+
+BODY_FRAME = PyCapsule_New(<void*>_body_frame, b"void (const double* p, const double* pd, const double* J, double* A, double* T)", NULL)
 
 JOINT = PyCapsule_New(<void*>_joint, b"void (const double* x, const double* c, double* phi, double* Jx)", NULL)
 
 BODY_INERTIA_CARDAN = PyCapsule_New(<void*>_body_inertia_cardan, b"void (const double* p, const double* pd, const double* pdd, const double* J, double* F, double* Fq, double* Fv, double* Fa)", NULL)
 
+BODY_FRAME_CARDAN = PyCapsule_New(<void*>_body_frame_cardan, b"void (const double* p, const double* pd, const double* J, double* A, double* T)", NULL)
+
 JOINT_CARDAN = PyCapsule_New(<void*>_joint_cardan, b"void (const double* x, const double* c, double* phi, double* Jx)", NULL)
-
-
-def body_inertia(const double[::1] p, const double[::1] pd, const double[::1] pdd,
-                 const double[::1] J, double[::1] F, double[:, ::1] Fq, double[:, ::1] Fv,
-                 double[:, ::1] Fa):
-    """euler-parameters: rotational inertia force F(q, q̇, q̈) (4) and its Jacobians (4 × 4 each)."""
-    for name, x in (("p", p), ("pd", pd), ("pdd", pdd), ("F", F)):
-        _expect(name, (x.shape[0],), (4,))
-    _expect("J", (J.shape[0],), (3,))
-    for name, x in (("Fq", Fq), ("Fv", Fv), ("Fa", Fa)):
-        _expect(name, (x.shape[0], x.shape[1]), (4, 4))
-    _body_inertia(&p[0], &pd[0], &pdd[0], &J[0], &F[0], &Fq[0, 0], &Fv[0, 0], &Fa[0, 0])
-
-
-def body_frame(const double[::1] p, const double[::1] pd, const double[::1] J, double[:, ::1] A):
-    """euler-parameters: A(q) into A (3 × 3); returns the rotational kinetic energy ½ ω'ᵀ J ω'."""
-    _expect("p", (p.shape[0],), (4,))
-    _expect("pd", (pd.shape[0],), (4,))
-    _expect("J", (J.shape[0],), (3,))
-    _expect("A", (A.shape[0], A.shape[1]), (3, 3))
-    cdef double T
-    _body_frame(&p[0], &pd[0], &J[0], &A[0, 0], &T)
-    return T
-
-
-def joint(const double[::1] x, const double[::1] c, double[::1] phi, double[:, ::1] Jx):
-    """euler-parameters: joint rows and their Jacobian at x = (r_i, τ1, τ2, r_j, orientation)."""
-    _expect("x", (x.shape[0],), (16,))
-    _expect("c", (c.shape[0],), (12,))
-    _expect("phi", (phi.shape[0],), (JOINT_ROWS,))
-    _expect("Jx", (Jx.shape[0], Jx.shape[1]), (JOINT_ROWS, 16))
-    _joint(&x[0], &c[0], &phi[0], &Jx[0, 0])
-
-
-def joint_many(const double[:, ::1] x, const double[::1] c, double[:, ::1] phi,
-                double[:, :, ::1] Jx):
-    """joint() at each row of x, in one call."""
-    _expect("x", (x.shape[1],), (16,))
-    _expect("c", (c.shape[0],), (12,))
-    _expect("phi", (phi.shape[0], phi.shape[1]), (x.shape[0], JOINT_ROWS))
-    _expect("Jx", (Jx.shape[0], Jx.shape[1], Jx.shape[2]), (x.shape[0], JOINT_ROWS, 16))
-    cdef Py_ssize_t i
-    for i in range(x.shape[0]):
-        _joint(&x[i, 0], &c[0], &phi[i, 0], &Jx[i, 0, 0])
-
-def body_inertia_cardan(const double[::1] p, const double[::1] pd, const double[::1] pdd,
-                 const double[::1] J, double[::1] F, double[:, ::1] Fq, double[:, ::1] Fv,
-                 double[:, ::1] Fa):
-    """cardan: rotational inertia force F(q, q̇, q̈) (3) and its Jacobians (3 × 3 each)."""
-    for name, x in (("p", p), ("pd", pd), ("pdd", pdd), ("F", F)):
-        _expect(name, (x.shape[0],), (3,))
-    _expect("J", (J.shape[0],), (3,))
-    for name, x in (("Fq", Fq), ("Fv", Fv), ("Fa", Fa)):
-        _expect(name, (x.shape[0], x.shape[1]), (3, 3))
-    _body_inertia_cardan(&p[0], &pd[0], &pdd[0], &J[0], &F[0], &Fq[0, 0], &Fv[0, 0], &Fa[0, 0])
-
-
-def body_frame_cardan(const double[::1] p, const double[::1] pd, const double[::1] J, double[:, ::1] A):
-    """cardan: A(q) into A (3 × 3); returns the rotational kinetic energy ½ ω'ᵀ J ω'."""
-    _expect("p", (p.shape[0],), (3,))
-    _expect("pd", (pd.shape[0],), (3,))
-    _expect("J", (J.shape[0],), (3,))
-    _expect("A", (A.shape[0], A.shape[1]), (3, 3))
-    cdef double T
-    _body_frame_cardan(&p[0], &pd[0], &J[0], &A[0, 0], &T)
-    return T
-
-
-def joint_cardan(const double[::1] x, const double[::1] c, double[::1] phi, double[:, ::1] Jx):
-    """cardan: joint rows and their Jacobian at x = (r_i, τ1, τ2, r_j, orientation)."""
-    _expect("x", (x.shape[0],), (15,))
-    _expect("c", (c.shape[0],), (12,))
-    _expect("phi", (phi.shape[0],), (JOINT_ROWS,))
-    _expect("Jx", (Jx.shape[0], Jx.shape[1]), (JOINT_ROWS, 15))
-    _joint_cardan(&x[0], &c[0], &phi[0], &Jx[0, 0])
-
-
-def joint_many_cardan(const double[:, ::1] x, const double[::1] c, double[:, ::1] phi,
-                double[:, :, ::1] Jx):
-    """joint_cardan() at each row of x, in one call."""
-    _expect("x", (x.shape[1],), (15,))
-    _expect("c", (c.shape[0],), (12,))
-    _expect("phi", (phi.shape[0], phi.shape[1]), (x.shape[0], JOINT_ROWS))
-    _expect("Jx", (Jx.shape[0], Jx.shape[1], Jx.shape[2]), (x.shape[0], JOINT_ROWS, 15))
-    cdef Py_ssize_t i
-    for i in range(x.shape[0]):
-        _joint_cardan(&x[i, 0], &c[0], &phi[i, 0], &Jx[i, 0, 0])
 

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 0a6236d0c38c5b1b0468dacfb3f01f89d3f49db7e684fbd6993a83b893e4f3cc
+# inputs: sha256 2a6e53699453116bbfb51081edd952ab5b51a842ac522822e76e4d119fe2f549
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -10,9 +10,10 @@ Pointwise functions are emitted from the SymPy derivation; the element loop gath
 local vectors q = B e at the Gauss points by sum factorisation over the Kronecker
 structure S_ij = s_i(p1) s_j(p2), evaluates the energy density there, and scatters
 Bᵀ ∂W (and Bᵀ ∂²W B) back. Calling convention: inputs, then caller-allocated outputs.
+The functions are exported as capsules named by their C signatures; ancf.kernels wraps them
+for Python with shape checks.
 """
 from cpython.pycapsule cimport PyCapsule_New
-from cython.parallel cimport prange
 
 from libc.math cimport sqrt
 from libc.string cimport memset
@@ -24,6 +25,7 @@ ORDERS = ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2), )
 # Element shape index k -> (corner along p1, corner along p2, nodal type in [r, r_,1, r_,2, r_,12]).
 NODE_MAP = ((0, 0, 0), (0, 0, 2), (0, 1, 0), (0, 1, 2), (0, 0, 1), (0, 0, 3), (0, 1, 1), (0, 1, 3), (1, 0, 0), (1, 0, 2), (1, 1, 0), (1, 1, 2), (1, 0, 1), (1, 0, 3), (1, 1, 1), (1, 1, 3), )
 MAX_GAUSS = 10
+N_PARAMS = 5   # P = (D11, D22, D12, D1122, h)
 cdef inline void _energy_density(const double* q, const double* P, double* W) noexcept nogil:
     # W(q; P); 95 operations after CSE
     cdef double t0 = ((1.0/2.0))*(q[0]*q[0]) + ((1.0/2.0))*(q[1]*q[1]) + ((1.0/2.0))*(q[2]*q[2]) + (-1.0/2.0)
@@ -1111,129 +1113,23 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
 
 
-# The element loop as a C function for the compiled step path (ancf.stepper).
+# The element loop and the pointwise kernels as C functions, for the compiled step (ancf.stepper)
+# and the shape-checked Python wrappers (ancf.kernels).
 ELEMENT_KERNEL = PyCapsule_New(<void*>_element, b"void (const double* e, const double* A, const double* wA, int n1, const double* B, const double* wB, int n2, const double* P, int mode, double* U, double* Q, double* K)", NULL)
 
+ENERGY_DENSITY = PyCapsule_New(<void*>_energy_density, b"void (const double* q, const double* P, double* W)", NULL)
 
-def _expect(name, shape, expected):
-    if tuple(shape) != tuple(expected):
-        raise ValueError(f"{name}: expected shape {tuple(expected)}, got {tuple(shape)}")
+ENERGY_GRADIENT = PyCapsule_New(<void*>_energy_gradient, b"void (const double* q, const double* P, double* g)", NULL)
 
+ENERGY_HESSIAN = PyCapsule_New(<void*>_energy_hessian, b"void (const double* q, const double* P, double* g, double* H)", NULL)
 
-cdef int _check_rule(const double[:, :, ::1] tab, const double[::1] w, str name) except -1:
-    if tab.shape[0] != 3 or tab.shape[2] != 4 or not 1 <= tab.shape[1] <= MAX_GAUSS:
-        raise ValueError(f"{name}: expected shape (3, n, 4) with 1 <= n <= {MAX_GAUSS}, got {tuple(tab.shape)[:3]}")
-    _expect(f"{name} weights", (w.shape[0],), (tab.shape[1],))
-    return 0
+STRAIN_CURVATURE = PyCapsule_New(<void*>_strain_curvature, b"void (const double* q, double* out)", NULL)
 
+HERMITE = PyCapsule_New(<void*>_hermite, b"void (double p, double l, double* out)", NULL)
 
-cdef int _run(const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,
-              const double[:, :, ::1] B, const double[::1] wB, const double[::1] P, int mode,
-              double* U, double* Q, double* K) except -1:
-    _expect("e", (e.shape[1],), (48,))
-    _expect("P", (P.shape[0],), (5,))
-    _check_rule(A, wA, "p1 table")
-    _check_rule(B, wB, "p2 table")
-    cdef Py_ssize_t ne = e.shape[0], m
-    cdef int n1 = A.shape[1], n2 = B.shape[1]
-    if ne == 0:
-        return 0
-    for m in prange(ne, nogil=True, schedule="static"):
-        _element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
-                 U + m if mode == 0 else NULL,
-                 Q + 48 * m if mode != 0 else NULL,
-                 K + 2304 * m if mode == 2 else NULL)
-    return 0
+RIGIDITIES = PyCapsule_New(<void*>_rigidities, b"void (double E11, double E22, double G12, double nu12, double h, double* out)", NULL)
 
+MASS16 = PyCapsule_New(<void*>_mass16, b"void (double a, double b, double mu, double* M)", NULL)
 
-def element_energy(const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,
-                   const double[:, :, ::1] B, const double[::1] wB, const double[::1] P,
-                   double[::1] U):
-    """U[m] = ∫∫ W dP of each element m of the batch e (ne, 48)."""
-    _expect("U", (U.shape[0],), (e.shape[0],))
-    if e.shape[0]:
-        _run(e, A, wA, B, wB, P, 0, &U[0], NULL, NULL)
+LOAD16 = PyCapsule_New(<void*>_load16, b"void (double a, double b, double* out)", NULL)
 
-
-def element_force(const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,
-                  const double[:, :, ::1] B, const double[::1] wB, const double[::1] P,
-                  double[:, ::1] Q):
-    """Q[m] = ∂U/∂e of each element of the batch (ne, 48)."""
-    _expect("Q", (Q.shape[0], Q.shape[1]), (e.shape[0], 48))
-    if e.shape[0]:
-        _run(e, A, wA, B, wB, P, 1, NULL, &Q[0, 0], NULL)
-
-
-def element_force_tangent(const double[:, ::1] e, const double[:, :, ::1] A,
-                          const double[::1] wA, const double[:, :, ::1] B,
-                          const double[::1] wB, const double[::1] P, double[:, ::1] Q,
-                          double[:, :, ::1] K):
-    """Q (ne, 48) and K = ∂Q/∂e (ne, 48, 48) of each element of the batch."""
-    _expect("Q", (Q.shape[0], Q.shape[1]), (e.shape[0], 48))
-    _expect("K", (K.shape[0], K.shape[1], K.shape[2]), (e.shape[0], 48, 48))
-    if e.shape[0]:
-        _run(e, A, wA, B, wB, P, 2, NULL, &Q[0, 0], &K[0, 0, 0])
-
-
-def energy_density(const double[::1] q, const double[::1] P):
-    """W(q; P) at one point, q = (r_,1, r_,2, r_,11, r_,12, r_,22), P = (D11, D22, D12, D1122, h)."""
-    _expect("q", (q.shape[0],), (15,))
-    _expect("P", (P.shape[0],), (5,))
-    cdef double W
-    _energy_density(&q[0], &P[0], &W)
-    return W
-
-
-def energy_gradient(const double[::1] q, const double[::1] P, double[::1] g):
-    _expect("q", (q.shape[0],), (15,))
-    _expect("P", (P.shape[0],), (5,))
-    _expect("g", (g.shape[0],), (15,))
-    _energy_gradient(&q[0], &P[0], &g[0])
-
-
-def energy_hessian(const double[::1] q, const double[::1] P, double[::1] g, double[:, ::1] H):
-    _expect("q", (q.shape[0],), (15,))
-    _expect("P", (P.shape[0],), (5,))
-    _expect("g", (g.shape[0],), (15,))
-    _expect("H", (H.shape[0], H.shape[1]), (15, 15))
-    _energy_hessian(&q[0], &P[0], &g[0], &H[0, 0])
-
-
-def strain_curvature(const double[::1] q, double[::1] out):
-    """(ε11, ε22, ε12, κ11, κ22, κ12) at one point."""
-    _expect("q", (q.shape[0],), (15,))
-    _expect("out", (out.shape[0],), (6,))
-    _strain_curvature(&q[0], &out[0])
-
-
-def strain_curvature_many(const double[:, ::1] q, double[:, ::1] out):
-    """strain_curvature() at each row of q (n, 15), into out (n, 6), in one call."""
-    _expect("q", (q.shape[1],), (15,))
-    _expect("out", (out.shape[0], out.shape[1]), (q.shape[0], 6))
-    cdef Py_ssize_t i
-    for i in range(q.shape[0]):
-        _strain_curvature(&q[i, 0], &out[i, 0])
-
-
-def hermite(double p, double l, double[:, ::1] out):
-    """out[o, k] = d^o s_k / dp^o at p of a beam of length l, o = 0, 1, 2."""
-    _expect("out", (out.shape[0], out.shape[1]), (3, 4))
-    _hermite(p, l, &out[0, 0])
-
-
-def mass16(double a, double b, double mu, double[:, ::1] M):
-    """μ M̂_a ⊗ M̂_b (16 × 16); the element mass matrix is this ⊗ I3."""
-    _expect("M", (M.shape[0], M.shape[1]), (16, 16))
-    _mass16(a, b, mu, &M[0, 0])
-
-
-def load16(double a, double b, double[::1] out):
-    """S̄ = ∫∫ S dP (16); the gravity force is μ S̄ ⊗ g."""
-    _expect("out", (out.shape[0],), (16,))
-    _load16(a, b, &out[0])
-
-
-def rigidities(double E11, double E22, double G12, double nu12, double h, double[::1] out):
-    """(D11, D22, D12, D1122) of an orthotropic plate (isotropic: E11 = E22, G12 = E/(2(1+ν)))."""
-    _expect("out", (out.shape[0],), (4,))
-    _rigidities(E11, E22, G12, nu12, h, &out[0])

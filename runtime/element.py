@@ -1,7 +1,7 @@
 """Python face of the compiled plate kernels: Gauss tables, shape checks, allocation."""
 import numpy as np
 
-from ancf.generated import plate_kernels as _k
+from ancf import kernels as _k
 
 N_DOF = 48
 MAX_GAUSS = _k.MAX_GAUSS   # Gauss points per side that the element loop holds (the spec's)

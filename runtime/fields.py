@@ -16,7 +16,7 @@ Piola–Kirchhoff: at the plate's small strains, the stress in the deformed plat
 """
 import numpy as np
 
-from ancf.generated.plate_kernels import ORDERS, strain_curvature_many
+from ancf.kernels import ORDERS, strain_curvature_many
 
 VECTOR = ("x", "y", "z")
 # name: (components, unit, what it is). Scalars have components (), vectors x, y, z.

@@ -6,7 +6,7 @@ kernels is the one map between the two.
 """
 import numpy as np
 
-from ancf.generated.plate_kernels import NODE_MAP
+from ancf.kernels import NODE_MAP
 
 EDGES = ("p1=0", "p1=a", "p2=0", "p2=b")
 NODAL = 12  # coordinates per node

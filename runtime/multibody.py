@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sps
 
+from ancf import kernels
 from ancf.element import shape_functions
 from ancf.generated import multibody_kernels as mk
 from ancf.system import Residual
@@ -31,15 +32,15 @@ class Orientation:
     joint_many: object
 
 
-def _orientation(kind, start, normalised, suffix):
+def _orientation(kind, start, normalised):
     n = mk.ORIENTATION_SIZES[kind]
     assert len(start) == n
-    return Orientation(n, start, normalised, *(getattr(mk, f"{k}{suffix}") for k in
-                                               ("body_inertia", "body_frame", "joint_many")))
+    k = kernels.BODIES[kind]
+    return Orientation(n, start, normalised, k.body_inertia, k.body_frame, k.joint_many)
 
 
-ORIENTATIONS = {"euler-parameters": _orientation("euler-parameters", (1.0, 0.0, 0.0, 0.0), True, ""),
-                "cardan": _orientation("cardan", (0.0, 0.0, 0.0), False, "_cardan")}
+ORIENTATIONS = {"euler-parameters": _orientation("euler-parameters", (1.0, 0.0, 0.0, 0.0), True),
+                "cardan": _orientation("cardan", (0.0, 0.0, 0.0), False)}
 
 
 @dataclass(frozen=True, eq=False)

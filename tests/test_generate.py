@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ancf import kernels
 from ancf.derive import generate as gen
 from ancf.generated import multibody_kernels, plate_kernels
 
@@ -64,7 +65,8 @@ _WITHOUT_KERNELS = """
 import sys, importlib.abc
 class Missing(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path, target=None):
-        if name in ("ancf.generated.plate_kernels", "ancf.generated.multibody_kernels", "ancf.stepper"):
+        if name in ("ancf.generated.plate_kernels", "ancf.generated.multibody_kernels", "ancf.stepper",
+                    "ancf.kernels"):
             raise ImportError(f"no module named {name!r} (not built)")
 sys.meta_path.insert(0, Missing())
 from ancf.cli import main
@@ -111,9 +113,10 @@ def test_unit_normal_option_regenerates_a_working_kernel(tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     path = next((root / "lib").rglob("plate_kernels*.so"))
     spec = importlib.util.spec_from_file_location("plate_kernels", path)
-    unit = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(unit)
-    assert unit.CURVATURE_NORMALIZATION == "unit"
+    built = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(built)
+    assert built.CURVATURE_NORMALIZATION == "unit"
+    unit = kernels.PlateKernels(built)
     D = np.array([1.0, 1.2, 0.4, 0.3, 0.1])
     # A cylinder of radius R stretched by λ along p1: |n| = λ, so the two options differ by λ².
     R, lam, p1 = 0.5, 1.1, 0.3
@@ -121,7 +124,7 @@ def test_unit_normal_option_regenerates_a_working_kernel(tmp_path):
     q = np.array([lam * c, 0, lam * s, 0, 1, 0, -lam * s / R, 0, lam * c / R, 0, 0, 0, 0, 0, 0])
     out_u, out_c = np.empty(6), np.empty(6)
     unit.strain_curvature(q, out_u)
-    plate_kernels.strain_curvature(q, out_c)
+    kernels.strain_curvature(q, out_c)
     assert abs(out_u[3] / (lam**2 / R / lam) - 1) < 1e-13
     assert abs(out_c[3] / (lam**2 / R / lam**3) - 1) < 1e-13
     g = np.empty(15)
@@ -150,3 +153,19 @@ def test_printer_writes_products_one_sqrt_and_safe_names():
         code = p.doprint(e).replace("P[4]", "h")
         val = eval(code, {"sqrt": np.sqrt, "x": 1.3, "y": 0.7, "h": 0.2})
         assert abs(val / f(1.3, 0.7, 0.2) - 1) < 1e-14
+
+
+def test_the_generated_modules_hold_no_python_wrappers():
+    # The wrappers are ancf.kernels' (runtime/kernels.pyx): a template holds what is generated,
+    # its constants and the capsules.
+    for name in ("plate_kernels.pyx", "multibody_kernels.pyx"):
+        text = (ROOT / "generated" / name).read_text()
+        assert not [line for line in text.splitlines() if line.startswith(("def ", "cpdef "))], name
+
+
+def test_the_wrappers_refuse_a_kernel_of_another_signature():
+    # ENERGY_GRADIENT has the C type of ENERGY_DENSITY but another output: the capsule's name tells.
+    swapped = dict(vars(plate_kernels), ENERGY_DENSITY=plate_kernels.ENERGY_GRADIENT)
+    with pytest.raises(ValueError, match="PyCapsule_GetPointer called with incorrect name"):
+        kernels.PlateKernels(type("Module", (), swapped))
+    assert kernels.PlateKernels(type("Module", (), dict(vars(plate_kernels)))).n_params == 5

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from ancf import kernels as k
 from ancf import testing as ref
 from ancf.derive import energy, hermite, mass, strain
 from ancf.element import PlateElement, rigidities, shape_functions
-from ancf.generated import plate_kernels as k
 
 A, B, H = 0.4 / 6, 0.1, 4e-4          # one element of the paper's 6 × 2 mesh
 E, NU = 189e9, 0.3

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from signals import period
 
+from ancf import kernels as mk
 from ancf.dynamic import Integrator
-from ancf.generated import multibody_kernels as mk
 from ancf.multibody import Mechanism, RigidBody
 from ancf.testing import strip
 
