@@ -310,7 +310,9 @@ class Mechanism:
         ints = lambda x: np.ascontiguousarray(x, dtype=np.int64).reshape(-1)  # noqa: E731
         L.update(
             nb=self.n - self.n_plate, m=self.m, gravity=tuple(self.plate.gravity),
-            kernels=[(mk.BODY_INERTIA, mk.JOINT), (mk.BODY_INERTIA_CARDAN, mk.JOINT_CARDAN)],
+            kernels=[(getattr(mk, "BODY_INERTIA" + mk.ORIENTATION_SUFFIXES[k].upper()),
+                      getattr(mk, "JOINT" + mk.ORIENTATION_SUFFIXES[k].upper())) for k in kinds],
+            joint_rows=mk.JOINT_ROWS, orientation_size=max(mk.ORIENTATION_SIZES.values()),
             bstart=ints(self._start), bsize=ints([3 + o.n for o in self._kind]),
             bkind=ints([kinds.index(b.orientation) for b in self.bodies]),
             bmass=np.array([b.mass for b in self.bodies], float),

@@ -41,9 +41,11 @@ cdef enum:
     D_QUADRATIC_MASS = 3
 # Outcomes of a step.
 CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = 0, 1, 2, 3
-cdef int MAX_BODY = 7          # coordinates of one body: centre of mass + 4 Euler parameters
-cdef int MAX_X = 16            # joint variables: r_i, τ1, τ2, r_j, orientation
-cdef int JOINT_ROWS = 11       # rows of the generated joint kernel
+# The border's fixed-size buffers: coordinates of one body (centre of mass and at most 4
+# orientation coordinates) and rows of the generated joint kernel. A derivation that needs
+# more is refused when a Stepper is built (layout "orientation_size", "joint_rows").
+cdef int MAX_BODY = 7
+cdef int JOINT_ROWS = 11
 # A reused matrix's increment is taken back when the residual grows by this factor.
 cdef double GROWTH = 1.5
 # Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
@@ -174,6 +176,10 @@ cdef class Stepper:
         self.binertia = L.get("binertia", np.zeros((0, 3)))
         self.nbody_norm = L.get("bnormalised", empty_i)
         self.norm_row = L.get("norm_row", empty_i)
+        if L.get("joint_rows", 0) > JOINT_ROWS or 3 + L.get("orientation_size", 0) > MAX_BODY:
+            raise ValueError(f"the derivation's joints ({L['joint_rows']} rows) or orientations "
+                             f"({L['orientation_size']} coordinates) exceed the compiled step's buffers "
+                             f"({JOINT_ROWS} rows, {MAX_BODY - 3} coordinates): raise them in runtime/stepper.pyx")
         for k, (inertia, joint) in enumerate(L.get("kernels", ())):
             self.body[k] = <body_fn>_kernel(inertia, abi.BODY_INERTIA)
             self.joint[k] = <joint_fn>_kernel(joint, abi.JOINT)
