@@ -297,11 +297,11 @@ cdef class Stepper:
                 Qd[i] = f * Mv[i]
         return f
 
-    cdef double _plate(self, const double* u, const double* v, const double* acc, double load, bint tangent,
-                       bint exact, double bp, double gp) noexcept nogil:
+    cdef double _plate(self, const double* u, const double* v, const double* acc, bint tangent, bint exact,
+                       double bp, double gp) noexcept nogil:
         """Plate rows of the residual into rQ (internal), rM (mass), rD (damping); with
         `tangent`, K + β′M + γ′C scattered into the storage S. Returns the damping power."""
-        cdef Py_ssize_t e, i, j, k, l
+        cdef Py_ssize_t e, i, j, k
         cdef long p
         cdef double Qd[48]
         cdef double Ma[48]
@@ -378,9 +378,9 @@ cdef class Stepper:
         """Body rows and constraint terms into r (plate rows: Φ_qᵀλ; body rows: inertia, weight and
         Φ_qᵀλ) and phi; with `tangent`, the border W, the corner Cc and the joint Hessian's plate
         block (into S)."""
-        cdef Py_ssize_t k, i, j, a, b, row, rr, jj
+        cdef Py_ssize_t k, i, j, a, b, row, rr
         cdef int s, nbk, o, nx, nr, e
-        cdef long p, ci, cj
+        cdef long p, ci
         cdef double F[4]
         cdef double Fq[16]
         cdef double Fv[16]
@@ -541,7 +541,7 @@ cdef class Stepper:
                         double load, bint tangent, bint exact, double bp, double gp) noexcept nogil:
         cdef Py_ssize_t i, k
         cdef double wmax = 0.0, gnorm
-        self.power = self._plate(q, v, acc, load, tangent, exact, bp, gp)
+        self.power = self._plate(q, v, acc, tangent, exact, bp, gp)
         for i in range(self.n):
             self.r[i] = self.rQ[i] + self.rM[i] + self.rD[i] - load * self.F[i]
         if self.nw:
@@ -749,7 +749,7 @@ cdef class Stepper:
         refreshed on slower contraction, a growing residual or a new step size.
         """
         cdef Py_ssize_t i
-        cdef int N = self.N, n = self.n, nb = self.nb, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0
+        cdef int N = self.N, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
