@@ -145,7 +145,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
             keeper = resume.Checkpoints(out, case, n_steps)
             checkpoint(force=True)
         with single_thread_blas(), step_signals() as stop:
-            h = solver.dt
+            h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:
                 n += 1
                 if control:         # error-controlled steps: the controller picks the next h

@@ -80,6 +80,7 @@ class State:
     damping_power: float = 0.0
     scale: float = 1e-300  # force scale of this (converged) state, for the next step's test
     error: float = 0.0     # local error estimate of the step that led here (error control only)
+    h_next: float = 0.0    # the step error control chose to take next (0: none)
 
 
 @dataclass
@@ -285,4 +286,5 @@ class StepControl:
         elif factor > 1.25 and len(self.recent) == HISTORY:
             h = min(h * min(factor, MAX_GROWTH), self.h_max)
             self.recent.clear()
+        new.h_next = h          # kept in checkpoints, so that a resumed run goes on with it
         return new, h

@@ -34,7 +34,7 @@ CHECKPOINT_EVERY = 0.5     # s of wall time between checkpoints at recorded rows
 MAX_SHARE = 0.002          # and at most this share of the wall time spent writing them
 FORMAT = 1
 _STATE = ("u", "v", "acc", "a", "lam")
-_SCALARS = ("t", "dissipated", "damping_power", "scale")
+_SCALARS = ("t", "dissipated", "damping_power", "scale", "h_next")
 
 
 class ResumeError(ValueError):
@@ -138,10 +138,12 @@ class Checkpoint:
     timing: dict         # ancf.dynamic.Timing up to the state
     wall_time_s: float
     case_hash: str
+    t_end: float
 
     @property
     def finished(self):
-        return self.step >= self.n_steps
+        # by time, not by step count: error-controlled steps are not n_steps of dt
+        return self.state.t >= self.t_end * (1 - 1e-12)
 
 
 class Checkpoints:
@@ -152,7 +154,7 @@ class Checkpoints:
     def __init__(self, out, case, n_steps):
         self.path = Path(out) / CHECKPOINT
         self.hash = case_hash(case)
-        self.n_steps = n_steps
+        self.n_steps, self.t_end = n_steps, case.solver.t_end
         self.step, self.written, self.wait = None, -np.inf, CHECKPOINT_EVERY
         write_case(out, case)
 
@@ -166,7 +168,7 @@ class Checkpoints:
         vtk = recorder.vtk.frames[:frames] if recorder.vtk else []
         meta = {"format": FORMAT, "step": step, "n_steps": self.n_steps, "rows": rows,
                 "row_t": recorder.times[rows - 1], "frames": vtk, "timing": dataclasses.asdict(timing),
-                "wall_time_s": wall_time_s, "case_hash": self.hash}
+                "wall_time_s": wall_time_s, "case_hash": self.hash, "t_end": self.t_end}
         buffer = io.BytesIO()
         np.savez(buffer, meta=np.array(json.dumps(meta)), **arrays)
         # no fsync: the CSVs are not synced either, and a cut that finds them short says so
@@ -195,7 +197,7 @@ def load(out):
             raise ValueError(f"format {meta.get('format')}, expected {FORMAT}")
         return Checkpoint(s, int(meta["step"]), int(meta["n_steps"]), int(meta["rows"]), float(meta["row_t"]),
                           [(float(t), list(names)) for t, names in meta["frames"]], dict(meta["timing"]),
-                          float(meta["wall_time_s"]), str(meta["case_hash"]))
+                          float(meta["wall_time_s"]), str(meta["case_hash"]), float(meta["t_end"]))
     except OSError as err:
         raise ResumeError(f"cannot read the checkpoint: {describe(err)}") from None
     except Exception as err:     # a truncated or foreign file: zipfile, KeyError, ValueError

@@ -265,3 +265,35 @@ def test_the_case_record_is_exact():
     for case in cases:
         assert decode(json.loads(json.dumps(encode(case)))) == case
     assert len({case_hash(c) for c in cases}) == len(cases)
+
+
+def test_an_error_controlled_run_resumes_with_its_step_size(tmp_path, monkeypatch, capsys):
+    """Under [solver] tol_time the checkpoint keeps the step the controller chose next, and a
+    run is finished when it reaches t_end, however many steps that took; the resumed run's
+    controller starts afresh, so its end agrees with the uninterrupted run's to the
+    accuracy asked for, not to the digit."""
+    text = STRIP.replace("t_end = 1.0", "t_end = 1.0\ntol_time = 1e-5\ndt_max = 0.01")
+    path = write(tmp_path, "controlled.toml", text)
+    whole = tmp_path / "whole"
+    assert main(["run", str(path), "--out", str(whole), "--quiet"]) == 0
+    steps = summary(whole)["steps"]
+    assert steps > 500                  # more steps than t_end/dt: a step count says nothing here
+    real, sent = ancf.dynamic.Integrator.advance, []
+
+    def advance(self, s, h, depth=0):
+        if s.t > 0.6 and not sent:
+            sent.append(os.kill(os.getpid(), signal.SIGINT))
+        return real(self, s, h, depth)
+    out = tmp_path / "o"
+    with monkeypatch.context() as m:
+        m.setattr(ancf.dynamic.Integrator, "advance", advance)
+        assert main(["run", str(path), "--out", str(out), "--quiet"]) == 130
+    h_next = load(out).state.h_next
+    assert 0 < h_next <= 0.01 and load(out).step > 0.6 * steps / 2
+    capsys.readouterr()
+    assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
+    a, b = summary(out), summary(whole)
+    assert a["status"] == "ok" and a["t"] == pytest.approx(1.0, abs=1e-12)
+    swing = np.ptp(table(whole / "points.csv")[:, 3])
+    gap = np.abs(np.subtract(a["points"][0]["position"], b["points"][0]["position"])).max()
+    assert gap < 1e-4 * swing           # measured 4.9e-6 m of a 0.16 m swing
