@@ -594,8 +594,7 @@ cdef class Stepper:
 
     def damping_power(self, double[::1] u, double[::1] v):
         """Q_dᵀ v of the plate at (u, v)."""
-        cdef double[::1] zero = np.zeros(self.N)
-        self._gather(&u[0], &v[0], &zero[0])
+        self._gather(&u[0], &v[0], &v[0])       # (the accelerations gathered are not used)
         cdef Py_ssize_t e, i
         cdef double Qd[48]
         cdef double p = 0.0
