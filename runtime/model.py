@@ -215,6 +215,10 @@ class PlateModel:
                 "storage": StorageMap(self.assembler, dofs, self.reduced, storage,
                                       DirectSolver(symmetric=self.symmetric).factorize),
                 "tangent_rule": self.newton_rule(),
+                # per node, where its r, r_,1, r_,2 and r_,12 start among the unknowns (−1: fixed),
+                # and their reference values: the nodes' frames, to turn a reused matrix with them
+                "node_vectors": np.ascontiguousarray(self.reduced.reshape(-1, 4, 3)[:, :, 0]),
+                "node_x0": np.ascontiguousarray(self.x0.reshape(-1, NODAL)),
                 "threads": int(threads or os.environ.get("OMP_NUM_THREADS") or os.cpu_count() or 1)}
 
     def newton_rule(self):

@@ -19,7 +19,8 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_lapack cimport dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgels, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
+                                         dtbtrs, dtrtrs)
 
 import numpy as np
 
@@ -52,6 +53,8 @@ cdef double GROWTH = 1.5
 cdef int MAX_SKIP = 8
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
 cdef int PARALLEL_TANGENTS = 16
+# Increments that Anderson acceleration of a reused matrix's iteration looks back on.
+cdef int ANDERSON = 5
 
 
 cdef inline double _now() noexcept nogil:
@@ -120,15 +123,35 @@ cdef class Stepper:
     cdef double[:, ::1] Jp, Jb          # per constraint row: 48 plate-element and MAX_BODY body columns
     cdef const long[::1] rel, rbody     # per row: element (−1 none) and body
     cdef double[::1] W, Cc, Y, Sig
+    cdef bint half                      # Y holds U⁻ᵀW (in the band's order) from its row r0 on, not A⁻¹W
+    cdef int r0
     cdef int[::1] sipiv
     # the iteration
     cdef double[::1] r, rQ, rM, rD, phi, rhs, saved
+    # Anderson acceleration: differences of the applied increments (dY) and of the matrix's raw
+    # increments (dF), ANDERSON columns of N + m each, the last raw and applied increments, and
+    # the weighted least-squares problem's workspace
+    cdef double[:, ::1] dY, dF
+    cdef double[::1] Fprev, Dprev, lsA, lsb, lswork
+    cdef int nhist, hnext
+    cdef bint have_prev
+    cdef public bint anderson
+    cdef readonly long accelerated
+    # Turning a reused matrix with the nodes: where each node's four vectors start among the
+    # unknowns (−1: fixed) and their reference values; the nodes' frames where the matrix was
+    # made, and this step's rotations from there (row-major 3 × 3 each)
+    cdef const long[:, ::1] nodes
+    cdef const double[:, ::1] nx0
+    cdef double[:, ::1] Tref, Rn, Tnow
+    cdef bint rotated
+    cdef public bint corotate
     cdef double saved_norms[2]
     cdef public double fac_bp
     cdef public bint have_factor
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
     cdef int fails, skip
+    cdef double theta                   # the contraction a reused matrix was last measured to give
     cdef public object trace            # a list to append the iterations to, for diagnosis
     cdef readonly double res_norm, cons, scale, external, power
 
@@ -200,8 +223,20 @@ cdef class Stepper:
         self.phi = np.zeros(max(self.m, 1))
         self.rhs = np.zeros(self.n + self.nw)
         self.saved = np.zeros(4 * self.N + self.m)
+        nx = self.N + self.m
+        self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
+        self.Fprev, self.Dprev = np.zeros(nx), np.zeros(nx)
+        self.lsA, self.lsb = np.zeros(self.N * ANDERSON), np.zeros(max(self.N, ANDERSON))
+        self.lswork = np.zeros(64 * (self.N + ANDERSON))
+        self.anderson = L.get("anderson", True)
+        self.nodes, self.nx0 = L["node_vectors"], L["node_x0"]
+        nn = self.nodes.shape[0]
+        self.Tref, self.Rn, self.Tnow = np.zeros((nn, 9)), np.zeros((nn, 9)), np.zeros((nn, 9))
+        self.corotate = L.get("corotate", True)
+        self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
+        self.theta = 0.5
 
     # ------------------------------------------------------------------ the plate
     cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
@@ -634,18 +669,93 @@ cdef class Stepper:
                 if info != 0:
                     return 1
         if nw:
-            memcpy(&self.Y[0], &self.W[0], n * nw * sizeof(double))
-            self._solve_plate(&self.Y[0], nw)
-            for j in range(nw):              # Σ = C − Wᵀ A⁻¹ W
-                for i in range(nw):
-                    c = 0.0
-                    for k in range(n):
-                        c = c + self.W[i * n + k] * self.Y[j * n + k]
-                    self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
+            self.half = self.chol and self.kind != 2
+            if self.half:
+                self._half_border()
+            else:
+                memcpy(&self.Y[0], &self.W[0], n * nw * sizeof(double))
+                self._solve_plate(&self.Y[0], nw)
+                for j in range(nw):              # Σ = C − Wᵀ A⁻¹ W
+                    for i in range(nw):
+                        c = 0.0
+                        for k in range(n):
+                            c = c + self.W[i * n + k] * self.Y[j * n + k]
+                        self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
             dgetrf(&nw, &nw, &self.Sig[0], &nw, &self.sipiv[0], &info)
             if info != 0:
                 return 1
         return 0
+
+    cdef void _half_border(self) noexcept nogil:
+        """With A = UᵀU: Z = U⁻ᵀW into Y and Σ = C − ZᵀZ. The border's plate rows are one joint
+        element's, at the end of the band's order, so Z is zero above their first row r0 and the
+        forward substitution runs over the last rows only (A⁻¹W would cost two full solves a column)."""
+        cdef int n = self.n, nw = self.nw, kd = self.kd, ldab = self.ldab, info = 0, nn, kdd
+        cdef char uplo = b'U'
+        cdef char trans = b'T'
+        cdef char diag = b'N'
+        cdef Py_ssize_t i, j, p
+        cdef double c
+        self.r0 = n
+        for p in range(n):
+            for i in range(nw):
+                if self.W[i * n + self.perm[p]] != 0.0:
+                    self.r0 = p
+                    break
+            if self.r0 < n:
+                break
+        nn = n - self.r0
+        for i in range(nw):
+            for p in range(n):
+                self.Y[i * n + p] = self.W[i * n + self.perm[p]] if p >= self.r0 else 0.0
+        if nn > 0:
+            if self.kind == 0:
+                dtrtrs(&uplo, &trans, &diag, &nn, &nw, &self.fac[self.r0 + self.r0 * n], &n, &self.Y[self.r0], &n,
+                       &info)
+            else:
+                kdd = min(kd, nn - 1)
+                dtbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac[kd + (kd - kdd) + self.r0 * ldab], &ldab,
+                       &self.Y[self.r0], &n, &info)
+        for j in range(nw):
+            for i in range(nw):
+                c = 0.0
+                for p in range(self.r0, n):
+                    c = c + self.Y[i * n + p] * self.Y[j * n + p]
+                self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
+
+    cdef void _triangular(self, double* b, char trans) noexcept nogil:
+        """b = U⁻ᵀb (trans 'T') or U⁻¹b ('N') for the plate block's Cholesky factor, b in its order."""
+        cdef int n = self.n, kd = self.kd, ldab = self.ldab, info = 0, one = 1
+        cdef char uplo = b'U'
+        cdef char diag = b'N'
+        if self.kind == 0:
+            dtrtrs(&uplo, &trans, &diag, &n, &one, &self.fac[0], &n, b, &n, &info)
+        else:
+            dtbtrs(&uplo, &trans, &diag, &n, &kd, &one, &self.fac[kd], &ldab, b, &n, &info)
+
+    cdef void _solve_half(self, double* x) noexcept nogil:
+        """The bordered system in place through Z = U⁻ᵀW: y = U⁻ᵀf, Σz = g − Zᵀy, x = U⁻¹(y − Zz)."""
+        cdef int n = self.n, nw = self.nw, one = 1, info = 0
+        cdef char trans = b'N'
+        cdef Py_ssize_t i, p
+        cdef double c
+        cdef double* t = &self.tmp[0]
+        for p in range(n):
+            t[p] = x[self.perm[p]]
+        self._triangular(t, b'T')
+        for i in range(nw):
+            c = 0.0
+            for p in range(self.r0, n):
+                c = c + self.Y[i * n + p] * t[p]
+            x[n + i] -= c
+        dgetrs(&trans, &nw, &one, &self.Sig[0], &nw, &self.sipiv[0], x + n, &nw, &info)
+        for i in range(nw):
+            c = x[n + i]
+            for p in range(self.r0, n):
+                t[p] -= self.Y[i * n + p] * c
+        self._triangular(t, b'N')
+        for p in range(n):
+            x[self.perm[p]] = t[p]
 
     cdef void _solve_plate(self, double* b, int nrhs) except *:
         """A⁻¹ b in place, b being n × nrhs, column-major."""
@@ -679,11 +789,23 @@ cdef class Stepper:
                 b[c * n + self.perm[i]] = self.tmp[c * n + i]
 
     cdef void _solve(self, double* x) except *:
-        """The bordered system in place: x = (plate part n, border part nw)."""
+        """The bordered system in place: x = (plate part n, border part nw). A matrix carried
+        over from earlier steps is turned with the nodes, P = R̂ S R̂ᵀ: a thin plate's membrane
+        stiffness turns with it, and an unturned one is useless after a step of fast rotation."""
+        if self.rotated:
+            self._rotate(x, True)
+        self._solve_bordered(x)
+        if self.rotated:
+            self._rotate(x, False)
+
+    cdef void _solve_bordered(self, double* x) except *:
         cdef int n = self.n, nw = self.nw, one = 1, info = 0
         cdef char trans = b'N'
         cdef Py_ssize_t i, k
         cdef double c
+        if nw and self.half:
+            self._solve_half(x)
+            return
         self._solve_plate(x, 1)
         if not nw:
             return
@@ -697,6 +819,121 @@ cdef class Stepper:
             c = x[n + i]
             for k in range(n):
                 x[k] -= self.Y[i * n + k] * c
+
+    # ------------------------------------------------------------------ turning a reused matrix
+    cdef void _frames(self, const double* u, double[:, ::1] T) noexcept nogil:
+        """Each node's orthonormal frame [e1 e2 e3] (columns; row-major): e1 along r_,1, e3
+        along r_,1 × r_,2."""
+        cdef Py_ssize_t k, i
+        cdef long p
+        cdef double r1[3]
+        cdef double r2[3]
+        cdef double e2[3]
+        cdef double e3[3]
+        cdef double c
+        for k in range(self.nodes.shape[0]):
+            for i in range(3):
+                p = self.nodes[k, 1]
+                r1[i] = u[p + i] if p >= 0 else self.nx0[k, 3 + i]
+                p = self.nodes[k, 2]
+                r2[i] = u[p + i] if p >= 0 else self.nx0[k, 6 + i]
+            e3[0] = r1[1] * r2[2] - r1[2] * r2[1]
+            e3[1] = r1[2] * r2[0] - r1[0] * r2[2]
+            e3[2] = r1[0] * r2[1] - r1[1] * r2[0]
+            c = sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2])
+            for i in range(3):
+                r1[i] = r1[i] / c
+            c = sqrt(e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2])
+            for i in range(3):
+                e3[i] = e3[i] / c
+            e2[0] = e3[1] * r1[2] - e3[2] * r1[1]
+            e2[1] = e3[2] * r1[0] - e3[0] * r1[2]
+            e2[2] = e3[0] * r1[1] - e3[1] * r1[0]
+            for i in range(3):
+                T[k, 3 * i] = r1[i]
+                T[k, 3 * i + 1] = e2[i]
+                T[k, 3 * i + 2] = e3[i]
+
+    cdef void _turn(self, const double* u) noexcept nogil:
+        """This step's nodal rotations from the matrix's frames: R = T Trefᵀ."""
+        cdef Py_ssize_t k, i, j, l
+        cdef double c
+        self._frames(u, self.Tnow)
+        for k in range(self.nodes.shape[0]):
+            for i in range(3):
+                for j in range(3):
+                    c = 0.0
+                    for l in range(3):
+                        c = c + self.Tnow[k, 3 * i + l] * self.Tref[k, 3 * j + l]
+                    self.Rn[k, 3 * i + j] = c
+
+    cdef void _rotate(self, double* x, bint transpose) noexcept nogil:
+        """The plate's vectors in x turned by their nodes' rotations (or back, `transpose`)."""
+        cdef Py_ssize_t k, t, i
+        cdef long p
+        cdef double y[3]
+        for k in range(self.nodes.shape[0]):
+            for t in range(4):
+                p = self.nodes[k, t]
+                if p < 0:
+                    continue
+                for i in range(3):
+                    if transpose:
+                        y[i] = self.Rn[k, i] * x[p] + self.Rn[k, 3 + i] * x[p + 1] + self.Rn[k, 6 + i] * x[p + 2]
+                    else:
+                        y[i] = (self.Rn[k, 3 * i] * x[p] + self.Rn[k, 3 * i + 1] * x[p + 1]
+                                + self.Rn[k, 3 * i + 2] * x[p + 2])
+                x[p] = y[0]
+                x[p + 1] = y[1]
+                x[p + 2] = y[2]
+
+    # ------------------------------------------------------------------ Anderson acceleration
+    cdef inline void _forget(self) noexcept nogil:
+        """Start a new history: the matrix (and so the fixed-point map) changed, or an iterate was taken back."""
+        self.nhist = 0
+        self.hnext = 0
+        self.have_prev = False
+
+    cdef void _accelerate(self, double* x) noexcept nogil:
+        """Turn the reused matrix's raw increment x (= F_k) into Anderson's (type II, Walker & Ni 2011):
+        y_{k+1} = y_k + F_k − (ΔY + ΔF) γ with γ the least-squares fit of F_k by the last
+        differences ΔF in the metre-weighted norm of the coordinates. A modified-Newton iteration
+        converges linearly at the rate of its slowest error modes (here the plate's membrane
+        stiffness turned by the rotation since the matrix was made); this removes them from the
+        few increments already taken, at no extra residual."""
+        cdef int N = self.N, nx = self.N + self.m, k, i, j, c, info = 0, one = 1
+        cdef int lwork = self.lswork.shape[0]
+        cdef char trans = b'N'
+        cdef double g
+        if self.have_prev:
+            k = self.hnext
+            for i in range(nx):
+                self.dF[k, i] = x[i] - self.Fprev[i]
+                self.dY[k, i] = self.Dprev[i]
+            self.hnext = (k + 1) % ANDERSON
+            self.nhist = min(self.nhist + 1, ANDERSON)
+        for i in range(nx):
+            self.Fprev[i] = x[i]
+        if self.nhist > 0:
+            c = self.nhist
+            for j in range(c):
+                for i in range(N):
+                    self.lsA[j * N + i] = self.weights[i] * self.dF[j, i]
+            for i in range(N):
+                self.lsb[i] = self.weights[i] * x[i]
+            dgels(&trans, &N, &c, &one, &self.lsA[0], &N, &self.lsb[0], &N, &self.lswork[0], &lwork, &info)
+            for j in range(c):
+                if not isfinite(self.lsb[j]):
+                    info = -1
+            if info == 0:
+                for j in range(c):
+                    g = self.lsb[j]
+                    for i in range(nx):
+                        x[i] -= g * (self.dY[j, i] + self.dF[j, i])
+                self.accelerated += 1
+        for i in range(nx):
+            self.Dprev[i] = x[i]
+        self.have_prev = True
 
     # ------------------------------------------------------------------ one step
     cdef double _size(self, const double* du) noexcept nogil:
@@ -748,9 +985,9 @@ cdef class Stepper:
         refreshed on slower contraction, a growing residual or a new step size.
         """
         cdef Py_ssize_t i
-        cdef int N = self.N, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0
+        cdef int N = self.N, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0, count = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
-        cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0
+        cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
         cdef bint need, reused = False, carried
         cdef double* x = &self.rhs[0]
@@ -772,6 +1009,10 @@ cdef class Stepper:
             self.skip -= 1
             self.have_factor = False
         carried = self.have_factor
+        self._forget()
+        self.rotated = carried and self.corotate
+        if self.rotated:
+            self._turn(&u[0])            # at the predictor, for the whole step
         for it in range(1, max_iter + 1):
             need = full or not self.have_factor
             t0 = _now()
@@ -807,6 +1048,8 @@ cdef class Stepper:
                     return SINGULAR, it
                 self.have_factor = True
                 self.fac_bp = bp
+                self._frames(&u[0], self.Tref)
+                self.rotated = False
                 self.factorizations += 1
                 t0 = _now()
                 self.t_factor += t0 - t1
@@ -818,6 +1061,8 @@ cdef class Stepper:
             self._solve(x)
             self.t_solve += _now() - t1
             dn = self._size(x)
+            if need:
+                self._forget()
             if self.trace is not None:
                 self.trace.append(("du", it, need, dn, last_dn))
             # A reused matrix whose increments grow, or shrink slowly twice running (the first
@@ -837,6 +1082,8 @@ cdef class Stepper:
             if reused:
                 self._save(u, v, acc, a, lam)
                 self.saved_norms[0], self.saved_norms[1] = self.res_norm, last_dn
+            if self.anderson and not full:
+                self._accelerate(x)
             for i in range(N):
                 u[i] += x[i]
                 v[i] += gp * x[i]
@@ -846,14 +1093,26 @@ cdef class Stepper:
                 lam[i] += bp * x[N + i]
             # A stiff plate's residual has a round-off floor far above tol·|F|: an increment
             # below tol times the plate's size is converged all the same. On a reused matrix
-            # Newton converges linearly, with error |du|·θ/(1 − θ), θ measured from the last
-            # two increments (no estimate before there are two).
+            # Newton converges linearly, with error |du|·θ/(1 − θ). A matrix's first increment
+            # takes out the predictor's error, which it does far better than the rest, so θ is
+            # measured from its second increment on (accelerated increments shrink unevenly:
+            # the slowest contraction seen with this matrix), and until then it is the one
+            # measured last (Hairer & Wanner's simplified Newton does the same).
             if need:
                 error = dn
-            elif isfinite(last_dn) and dn < last_dn:
-                error = dn * dn / (last_dn - dn)
+                rate = 0.0
+                count = 1
             else:
-                error = INFINITY
+                count += 1
+                if isfinite(last_dn) and dn < last_dn:
+                    if count >= 3:
+                        rate = max(rate, dn / last_dn)
+                        self.theta = rate
+                        error = dn * rate / (1 - rate)
+                    else:
+                        error = dn * max(dn / last_dn, self.theta) / (1 - max(dn / last_dn, self.theta))
+                else:
+                    error = INFINITY
             if error <= lim and self.cons <= lim:
                 self.power = self.damping_power(u, v)
                 return self._converged(it, carried)

@@ -153,3 +153,54 @@ def test_compiled_energies_equal_the_python_sums(kind, variant):
     ref, fast = system.energies(q, v), system.energies(q, v, st)
     for key in ("kinetic", "strain", "external"):
         assert fast[key] == pytest.approx(ref[key], rel=1e-12, abs=1e-12 * max(map(abs, ref.values())))
+
+
+def rotation(axis, angle):
+    """The rotation matrix about a unit axis (Rodrigues)."""
+    k = np.asarray(axis, float) / np.linalg.norm(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def test_the_newton_matrix_of_a_turned_plate_is_the_turned_matrix():
+    # What turning a carried matrix with the nodes rests on: every ANCF coordinate is a
+    # vector, and the strain energy is objective, so at a rigidly turned state S(R q) =
+    # R̂ S(q) R̂ᵀ (R̂ = R on each vector), the mass term included. An unsupported plate, bent.
+    system = PlateModel(0.4, 0.2, 4e-4, 3, 2, 7554, 189e9, gravity=(0, 0, 0))
+    q = system.q0() + 2e-3 * rng.standard_normal(system.n)
+    R = rotation((0.3, -1.0, 0.5), 0.7)
+    Rhat = np.kron(np.eye(system.n // 3), R)
+    zero = np.zeros(system.n)
+    st = Stepper(system.step_layout(storage="dense"))
+    bp, gp = 3.1e5, 0.0
+    S = st.newton_matrix(q, zero, zero, zero[:0], bp, gp)[0].reshape(system.n, system.n).T
+    St = st.newton_matrix(Rhat @ q, zero, zero, zero[:0], bp, gp)[0].reshape(system.n, system.n).T
+    assert np.abs(St - Rhat @ S @ Rhat.T).max() < 1e-9 * np.abs(S).max()
+    assert np.abs(St - S).max() > 0.1 * np.abs(S).max()        # and the turn matters
+
+
+@pytest.mark.parametrize("option", ["corotate", "anderson"])
+def test_a_carried_matrix_turned_and_accelerated_needs_fewer_factorisations(option):
+    # The clamped plate falling from flat, 150 steps of 2 ms (tip rotations up to ~0.01 rad a
+    # step): a carried matrix that is not turned is refreshed far more often; the
+    # trajectories agree with the full-Newton reference either way.
+    system = plate("none")
+    _, ref = tip_history(system, 150, 2e-3, newton="full", compiled=False)
+    counts = {}
+    for on in (False, True):
+        layout = system.step_layout()
+        layout[option] = on
+        integ = Integrator(system, 2e-3, 0.8)
+        integ._stepper = st = Stepper(layout)
+        P = system.point_matrix([(0.4, 0.1)])
+        s, z = integ.initial_state(), []
+        with single_thread_blas():
+            for _ in range(150):
+                s = integ.advance(s, 2e-3)
+                z.append((P @ system.full(s.u))[2])
+        assert np.abs(np.array(z) - ref).max() < 1e-6 * np.abs(ref).max()
+        counts[on] = (st.factorizations, st.iterations)
+    if option == "corotate":
+        assert counts[True][0] < 0.8 * counts[False][0], counts    # measured 153 against 211
+    else:
+        assert sum(counts[True]) < sum(counts[False]), counts
