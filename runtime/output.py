@@ -5,6 +5,8 @@ Rows are flushed as they are recorded, so a run that stops early leaves readable
 """
 import csv
 import json
+import queue
+import threading
 import time
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -12,6 +14,22 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ancf.fields import FieldSampler, body_frames, body_mesh, columns, velocity_of
+
+
+class Positions:
+    """x ↦ P x for a sparse point map P (ancf.model.PlateModel.point_matrix), through the few
+    columns P uses as a dense block: a row a step is recorded, and a sparse product costs
+    more than the rest of writing it."""
+
+    DENSE_MAX = 200_000      # entries of the dense block; beyond, the sparse product
+
+    def __init__(self, P):
+        self.cols = np.unique(P.indices)
+        small = P.shape[0] * len(self.cols) <= self.DENSE_MAX
+        self.block = P[:, self.cols].toarray() if small else P[:, self.cols].tocsr()
+
+    def __call__(self, x):
+        return (self.block @ x[self.cols]).reshape(-1, 3)
 
 
 def point_records(model, points, x):
@@ -76,9 +94,17 @@ def _collection_rows(t, names):
             n in enumerate(names)]
 
 
+FRAMES_AHEAD = 8       # frames handed to the writer thread and not yet written, at most
+
+
 class VTKSeries:
     """Deformed mid-surface frames with their fields (.vtu, via meshio; ancf.fields), the
-    rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd)."""
+    rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd).
+
+    Frames are written by a thread of their own, beside the steps (which leave Python while
+    they iterate): a frame costs as much as a few steps. `flush` waits for them; an error
+    of the writer is raised by the next write, flush or close.
+    """
 
     def __init__(self, out, model, per_element=4):
         self.dir = Path(out) / "vtk"
@@ -88,38 +114,83 @@ class VTKSeries:
         self.fields = FieldSampler(model, points)
         self.P = self.fields.P
         self.frames, self._rows, self._written = [], [], -float("inf")
+        self._done = 0                          # frames written (the collection lists only those)
+        self._queue, self._thread, self._error = queue.Queue(FRAMES_AHEAD), None, None
 
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
         "velocity" field); q: the system coordinates (for the bodies' block)."""
+        self._raise()
+        names = [f"plate_{len(self.frames):05d}.vtu"]
+        if q is not None and self.model.bodies:
+            names.append(f"bodies_{len(self.frames):05d}.vtu")
+        self.frames.append((t, names))
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._writer, name="ancf-vtk", daemon=True)
+            self._thread.start()
+        self._queue.put((t, names, np.array(x), None if v is None else np.array(v),
+                         None if q is None else np.array(q)))
+
+    def _frame(self, t, names, x, v, q):
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
-        name = f"plate_{len(self.frames):05d}.vtu"
-        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / name)
-        names = [name]
-        frames = body_frames(self.model, q) if q is not None else []
-        if frames:
-            names.append(f"bodies_{len(self.frames):05d}.vtu")
-            body_mesh(frames, 0.1 * self.model.length).write(self.dir / names[1])
-        self.frames.append((t, names))
+        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / names[0])
+        if len(names) > 1:
+            body_mesh(body_frames(self.model, q), 0.1 * self.model.length).write(self.dir / names[1])
         self._rows += _collection_rows(t, names)
+        self._done += 1
         # The collection is rewritten whole, so at most twice a second (and on close).
         if time.perf_counter() - self._written > COLLECTION_EVERY_S:
-            self.close()
+            self._collection()
+
+    def _writer(self):
+        while True:
+            item = self._queue.get()
+            try:
+                if item is not None and self._error is None:
+                    self._frame(*item)
+            except BaseException as err:    # noqa: BLE001 (kept for the caller: _raise)
+                self._error = err
+            finally:
+                self._queue.task_done()
+            if item is None:
+                return
+
+    def _raise(self):
+        # Raised again by every later call: a checkpoint must not pass a frame that failed.
+        if self._error is not None:
+            raise self._error
+
+    def flush(self):
+        """Wait until every frame handed over is written (or raise what stopped the writer)."""
+        if self._thread is not None:
+            self._queue.join()
+        self._raise()
 
     def restore(self, frames):
         """Go on from the first frames of an earlier run (ancf.resume): [(t, [file names])];
         the files of later frames are removed, the collection rewritten."""
+        self.flush()
         self.frames = [(t, list(names)) for t, names in frames]
         self._rows = [row for t, names in self.frames for row in _collection_rows(t, names)]
+        self._done = len(self.frames)
         keep = {n for _, names in self.frames for n in names}
         for path in [*self.dir.glob("plate_*.vtu"), *self.dir.glob("bodies_*.vtu")]:
             if path.name not in keep:
                 path.unlink()
-        self.close()
+        self._collection()
 
     def close(self):
-        """Write the collection of all frames so far (plate.pvd)."""
+        """Write the frames handed over, stop the writer, and write the collection of all
+        frames written (plate.pvd)."""
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = None
+        self._collection()
+        self._raise()
+
+    def _collection(self):
         self._written = time.perf_counter()
         rows = "\n".join(self._rows)
         path = self.dir.parent / "plate.pvd"
@@ -142,7 +213,8 @@ class Recorder:
         self.out.mkdir(parents=True, exist_ok=True)
         self.model, self.points = model, [tuple(p) for p in points]
         self.P = model.plate.point_matrix(self.points)
-        self.ref = (self.P @ model.plate.x0).reshape(-1, 3)
+        self._positions = Positions(self.P)
+        self.ref = self._positions(model.plate.x0)
         self.times, self.positions = [], []
         if append:      # the rows so far, for the figures
             rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
@@ -183,7 +255,7 @@ class Recorder:
         """One row at time t; a VTK frame too when `step` is a multiple of vtk_every.
         v (the velocities of u) is needed for a "velocity" field."""
         x = self.model.full(u)
-        pos = (self.P @ x).reshape(-1, 3)
+        pos = self._positions(x)
         self.times.append(t)
         self.positions.append(pos)
         self._points.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in pos.ravel()])
@@ -206,14 +278,16 @@ class Recorder:
             self.vtk.write(t, x, v, u)
 
     def close(self):
-        if self.vtk:
-            self.vtk.close()
-        self._pf.close()
-        self._ef.close()
-        if self.fields:
-            self._ff.close()
-        if self._bodies:
-            self._bf.close()
+        try:
+            if self.vtk:
+                self.vtk.close()
+        finally:
+            self._pf.close()
+            self._ef.close()
+            if self.fields:
+                self._ff.close()
+            if self._bodies:
+                self._bf.close()
 
     def plot(self, title=""):
         """displacements.png (the points' displacements against time, as the paper's Fig. 9)

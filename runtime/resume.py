@@ -163,6 +163,8 @@ class Checkpoints:
         now = time.perf_counter()
         if force and step == self.step or not force and now - self.written < self.wait:
             return
+        if recorder.vtk:
+            recorder.vtk.flush()        # the frames it lists are on disk (or this raises)
         arrays = {k: getattr(state, k) for k in _STATE}
         arrays.update({k: np.float64(getattr(state, k)) for k in _SCALARS})
         vtk = recorder.vtk.frames[:frames] if recorder.vtk else []

@@ -19,7 +19,7 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgels, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
                                          dtbtrs, dtrtrs)
 
 import numpy as np
@@ -52,7 +52,7 @@ cdef double GROWTH = 1.5
 # Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
 cdef int MAX_SKIP = 8
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
-cdef int PARALLEL_TANGENTS = 16
+cdef int PARALLEL_TANGENTS = 16      # (layout "parallel_tangents")
 # Increments that Anderson acceleration of a reused matrix's iteration looks back on.
 cdef int ANDERSON = 5
 
@@ -86,7 +86,7 @@ cdef void* _kernel(capsule, str signature) except NULL:
 cdef class Stepper:
     """One system's compiled step; built from `system.step_layout()` (a dict of arrays)."""
     # plate
-    cdef int n, ne, n1g, n2g, nthreads, par_min, damping
+    cdef int n, ne, n1g, n2g, nthreads, par_min, par_tangents, damping
     cdef element_fn element
     cdef const long[:, ::1] red
     cdef const double[:, ::1] xfix
@@ -94,7 +94,7 @@ cdef class Stepper:
     cdef const double[::1] wa, wb, twa, twb, params, F, sbar, u0, weights
     cdef int n1t, n2t
     cdef double[:, ::1] Qt
-    cdef const double[:, ::1] Me
+    cdef const double[:, ::1] Me, Ms
     cdef double alpha, a1, a2, b1, b2, area
     cdef double[:, ::1] E, Ve, Ae, Qe
     cdef double[:, :, ::1] Ke
@@ -132,7 +132,8 @@ cdef class Stepper:
     # increments (dF), ANDERSON columns of N + m each, the last raw and applied increments, and
     # the weighted least-squares problem's workspace
     cdef double[:, ::1] dY, dF
-    cdef double[::1] Fprev, Dprev, lsA, lsb, lswork
+    cdef double[::1] Fprev, Dprev
+    cdef double[:, ::1] G
     cdef int nhist, hnext
     cdef bint have_prev
     cdef public bint anderson
@@ -166,11 +167,17 @@ cdef class Stepper:
         self.tta, self.twa, self.ttb, self.twb = L.get("tangent_rule", (L["ta"], L["wa"], L["tb"], L["wb"]))
         self.n1t, self.n2t = self.tta.shape[1], self.ttb.shape[1]
         self.Me, self.F, self.sbar, self.area = L["Me"], L["F"], L["sbar"], L["area"]
+        # M_e = M_s ⊗ I3 (the shape functions act on each component alike): products with the
+        # 16 × 16 scalar block cost a third
+        self.Ms = np.ascontiguousarray(np.asarray(L["Me"])[0::3, 0::3])
+        if not np.array_equal(np.kron(self.Ms, np.eye(3)), np.asarray(L["Me"])):
+            raise ValueError("the element mass matrix is not M_s ⊗ I3")
         self.u0 = L["u0"]
         self.weights = L["increment_weights"]
         self.damping = L["damping"]
         self.alpha, self.a1, self.a2, self.b1, self.b2 = L["damping_coefficients"]
         self.nthreads, self.par_min = L.get("threads", 1), L.get("parallel_min", 128)
+        self.par_tangents = L.get("parallel_tangents", PARALLEL_TANGENTS)
         shape = (self.ne, 48)
         self.E, self.Ve, self.Ae, self.Qe = (np.zeros(shape) for _ in range(4))
         self.Ke = np.zeros((self.ne, 48, 48))
@@ -226,8 +233,7 @@ cdef class Stepper:
         nx = self.N + self.m
         self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
         self.Fprev, self.Dprev = np.zeros(nx), np.zeros(nx)
-        self.lsA, self.lsb = np.zeros(self.N * ANDERSON), np.zeros(max(self.N, ANDERSON))
-        self.lswork = np.zeros(64 * (self.N + ANDERSON))
+        self.G = np.zeros((ANDERSON, ANDERSON))
         self.anderson = L.get("anderson", True)
         self.nodes, self.nx0 = L["node_vectors"], L["node_x0"]
         nn = self.nodes.shape[0]
@@ -263,7 +269,7 @@ cdef class Stepper:
         cdef bint both = tangent and exact
         # Threads only where each has real work: a parallel region that waits for a thread the
         # system has not scheduled costs more than a small mesh's whole loop.
-        if threads > 1 and ne >= (PARALLEL_TANGENTS if tangent else self.par_min):
+        if threads > 1 and ne >= (self.par_tangents if tangent else self.par_min):
             for e in prange(ne, num_threads=threads, schedule="static"):
                 self._element(e, tangent, both)
         else:
@@ -295,13 +301,18 @@ cdef class Stepper:
 
     cdef void _mass_times(self, const double* x, double* out) noexcept nogil:
         """out = M_e x for an element vector x (48)."""
-        cdef int i, j
-        cdef double c
-        for i in range(48):
-            c = 0.0
-            for j in range(48):
-                c = c + self.Me[i, j] * x[j]
-            out[i] = c
+        cdef int k, l
+        cdef double c0, c1, c2, m
+        for k in range(16):
+            c0 = c1 = c2 = 0.0
+            for l in range(16):
+                m = self.Ms[k, l]
+                c0 = c0 + m * x[3 * l]
+                c1 = c1 + m * x[3 * l + 1]
+                c2 = c2 + m * x[3 * l + 2]
+            out[3 * k] = c0
+            out[3 * k + 1] = c1
+            out[3 * k + 2] = c2
 
     cdef double _damping(self, Py_ssize_t e, double* Qd) noexcept nogil:
         """Q_d of element e (48) into Qd (DESIGN.md section 2, damping (a)–(c)); returns the
@@ -900,11 +911,13 @@ cdef class Stepper:
         differences ΔF in the metre-weighted norm of the coordinates. A modified-Newton iteration
         converges linearly at the rate of its slowest error modes (here the plate's membrane
         stiffness turned by the rotation since the matrix was made); this removes them from the
-        few increments already taken, at no extra residual."""
-        cdef int N = self.N, nx = self.N + self.m, k, i, j, c, info = 0, one = 1
-        cdef int lwork = self.lswork.shape[0]
-        cdef char trans = b'N'
+        few increments already taken, at no extra residual. γ solves the normal equations, whose
+        Gram matrix gains one row an iteration (a QR of the history costs more than the step
+        saves on small meshes); a history they cannot resolve is cut to its newest column."""
+        cdef int N = self.N, nx = self.N + self.m, k, i, j, c
         cdef double g
+        cdef double L[25]
+        cdef double b[5]
         if self.have_prev:
             k = self.hnext
             for i in range(nx):
@@ -912,28 +925,65 @@ cdef class Stepper:
                 self.dY[k, i] = self.Dprev[i]
             self.hnext = (k + 1) % ANDERSON
             self.nhist = min(self.nhist + 1, ANDERSON)
+            for j in range(self.nhist):
+                g = 0.0
+                for i in range(N):
+                    g = g + self.weights[i] * self.weights[i] * self.dF[k, i] * self.dF[j, i]
+                self.G[k, j] = g
+                self.G[j, k] = g
         for i in range(nx):
             self.Fprev[i] = x[i]
-        if self.nhist > 0:
-            c = self.nhist
+        c = self.nhist
+        if c > 0:
             for j in range(c):
+                g = 0.0
                 for i in range(N):
-                    self.lsA[j * N + i] = self.weights[i] * self.dF[j, i]
-            for i in range(N):
-                self.lsb[i] = self.weights[i] * x[i]
-            dgels(&trans, &N, &c, &one, &self.lsA[0], &N, &self.lsb[0], &N, &self.lswork[0], &lwork, &info)
-            for j in range(c):
-                if not isfinite(self.lsb[j]):
-                    info = -1
-            if info == 0:
+                    g = g + self.weights[i] * self.weights[i] * self.dF[j, i] * x[i]
+                b[j] = g
+            if not self._cholesky_solve(c, L, b):
+                k = (self.hnext + ANDERSON - 1) % ANDERSON       # the newest column alone
                 for j in range(c):
-                    g = self.lsb[j]
+                    b[j] = b[k] / self.G[k, k] if j == k and self.G[k, k] > 0 else 0.0
+            for j in range(c):
+                g = b[j]
+                if g != 0.0 and isfinite(g):
                     for i in range(nx):
                         x[i] -= g * (self.dY[j, i] + self.dF[j, i])
-                self.accelerated += 1
+            self.accelerated += 1
         for i in range(nx):
             self.Dprev[i] = x[i]
         self.have_prev = True
+
+    cdef bint _cholesky_solve(self, int c, double* L, double* b) noexcept nogil:
+        """b = G⁻¹b for the history's c × c Gram matrix; False where G is not safely positive."""
+        cdef int i, j, k
+        cdef double d, top = 0.0
+        for i in range(c):
+            top = max(top, self.G[i, i])
+        if not top > 0:
+            return False
+        for i in range(c):
+            for j in range(i + 1):
+                d = self.G[i, j] + (1e-12 * top if i == j else 0.0)
+                for k in range(j):
+                    d = d - L[i * c + k] * L[j * c + k]
+                if i == j:
+                    if not d > 1e-10 * top:
+                        return False
+                    L[i * c + i] = sqrt(d)
+                else:
+                    L[i * c + j] = d / L[j * c + j]
+        for i in range(c):                      # L y = b, then Lᵀ γ = y
+            d = b[i]
+            for k in range(i):
+                d = d - L[i * c + k] * b[k]
+            b[i] = d / L[i * c + i]
+        for i in range(c - 1, -1, -1):
+            d = b[i]
+            for k in range(i + 1, c):
+                d = d - L[k * c + i] * b[k]
+            b[i] = d / L[i * c + i]
+        return True
 
     # ------------------------------------------------------------------ one step
     cdef double _size(self, const double* du) noexcept nogil:

@@ -42,7 +42,9 @@ def nodal(model, r, r1, r2, r12=lambda p1, p2: np.zeros(3)):
 
 def frame(tmp_path, model, x, v=None):
     """Write one frame and read it back with meshio: (material points, point data)."""
-    VTKSeries(tmp_path, model).write(0.0, x, v)
+    series = VTKSeries(tmp_path, model)
+    series.write(0.0, x, v)
+    series.close()          # frames are written by a thread: close waits for them
     points, _ = model.surface_grid(4)
     return np.array(points), meshio.read(tmp_path / "vtk" / "plate_00000.vtu").point_data
 
@@ -328,3 +330,30 @@ def test_body_size_and_output_fields_are_validated():
         case_with(output={"fields": ["eps_11"]})
     with pytest.raises(CaseError, match=r"\[output\] fields = 'eps11': expected a list of field names"):
         case_with(output={"fields": "eps11"})
+
+
+def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collection(tmp_path, monkeypatch):
+    # Frames are written by a thread: its error comes back at the next write, flush or close
+    # (and again at each later one, so that no checkpoint lists a frame that is not there),
+    # and plate.pvd lists the frames written before it.
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    real, calls = meshio.Mesh.write, []
+
+    def write(self, path, *args, **kw):
+        calls.append(path)
+        if len(calls) == 3:
+            raise OSError(28, "No space left on device")
+        return real(self, path, *args, **kw)
+    monkeypatch.setattr(meshio.Mesh, "write", write)
+    series = VTKSeries(tmp_path, model)
+    for k in range(3):
+        series.write(0.1 * k, model.x0)
+    with pytest.raises(OSError, match="No space left"):
+        series.flush()
+    with pytest.raises(OSError, match="No space left"):
+        series.write(0.3, model.x0)
+    with pytest.raises(OSError, match="No space left"):
+        series.close()
+    listed = (tmp_path / "plate.pvd").read_text()
+    assert "plate_00001.vtu" in listed and "plate_00002.vtu" not in listed
+    assert sorted(p.name for p in (tmp_path / "vtk").iterdir()) == ["plate_00000.vtu", "plate_00001.vtu"]
