@@ -134,7 +134,8 @@ class VTKSeries:
     def _frame(self, t, names, x, v, q):
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
-        meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data).write(self.dir / names[0])
+        plate = meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data)
+        plate.write(self.dir / names[0])
         if len(names) > 1:
             body_mesh(body_frames(self.model, q), 0.1 * self.model.length).write(self.dir / names[1])
         self._rows += _collection_rows(t, names)
