@@ -6,6 +6,7 @@ Rows are flushed as they are recorded, so a run that stops early leaves readable
 import csv
 import json
 import queue
+import sys
 import threading
 import time
 from pathlib import Path
@@ -95,6 +96,7 @@ def _collection_rows(t, names):
 
 
 FRAMES_AHEAD = 8       # frames handed to the writer thread and not yet written, at most
+SWITCH_INTERVAL_S = 5e-4   # the GIL's switch interval while the writer runs
 
 
 class VTKSeries:
@@ -126,6 +128,10 @@ class VTKSeries:
             names.append(f"bodies_{len(self.frames):05d}.vtu")
         self.frames.append((t, names))
         if self._thread is None:
+            # The steps give up the GIL while they iterate and need it back at once: with the
+            # default 5 ms switch interval they would wait for the writer at each iterate.
+            self._interval = sys.getswitchinterval()
+            sys.setswitchinterval(SWITCH_INTERVAL_S)
             self._thread = threading.Thread(target=self._writer, name="ancf-vtk", daemon=True)
             self._thread.start()
         self._queue.put((t, names, np.array(x), None if v is None else np.array(v),
@@ -188,6 +194,7 @@ class VTKSeries:
             self._queue.put(None)
             self._thread.join()
             self._thread = None
+            sys.setswitchinterval(self._interval)
         self._collection()
         self._raise()
 

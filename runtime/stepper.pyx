@@ -41,7 +41,12 @@ cdef enum:
     D_QUADRATIC = 2
     D_QUADRATIC_MASS = 3
 # Outcomes of a step.
-CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = 0, 1, 2, 3
+cdef enum:
+    S_CONVERGED = 0
+    S_NOT_FINITE = 1
+    S_NOT_CONVERGED = 2
+    S_SINGULAR = 3
+CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = S_CONVERGED, S_NOT_FINITE, S_NOT_CONVERGED, S_SINGULAR
 # The border's fixed-size buffers: coordinates of one body (centre of mass and at most 4
 # orientation coordinates) and rows of the generated joint kernel. A derivation that needs
 # more is refused when a Stepper is built (layout "orientation_size", "joint_rows").
@@ -151,7 +156,7 @@ cdef class Stepper:
     cdef public bint have_factor
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
-    cdef int fails, skip
+    cdef int fails, skip, last_iterations
     cdef double theta                   # the contraction a reused matrix was last measured to give
     cdef public object trace            # a list to append the iterations to, for diagnosis
     cdef readonly double res_norm, cons, scale, external, power
@@ -229,6 +234,7 @@ cdef class Stepper:
         self.r, self.rQ, self.rM, self.rD = (np.zeros(self.N) for _ in range(4))
         self.phi = np.zeros(max(self.m, 1))
         self.rhs = np.zeros(self.n + self.nw)
+        self.tmp = np.zeros(self.n * max(1, self.nw))      # band-order copies of nw columns at most
         self.saved = np.zeros(4 * self.N + self.m)
         nx = self.N + self.m
         self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
@@ -640,10 +646,13 @@ cdef class Stepper:
 
     def damping_power(self, double[::1] u, double[::1] v):
         """Q_dᵀ v of the plate at (u, v)."""
-        self._gather(&u[0], &v[0], &v[0])       # (the accelerations gathered are not used)
+        return self._damping_power(&u[0], &v[0])
+
+    cdef double _damping_power(self, const double* u, const double* v) noexcept nogil:
         cdef Py_ssize_t e, i
         cdef double Qd[48]
         cdef double p = 0.0
+        self._gather(u, v, v)       # (the accelerations gathered are not used)
         for e in range(self.ne):
             self._damping(e, Qd)
             for i in range(48):
@@ -652,17 +661,18 @@ cdef class Stepper:
         return p
 
     # ------------------------------------------------------------------ linear algebra
-    cdef int _factorize(self) except -1:
+    cdef int _factorize(self) noexcept nogil:
         """Factorise the plate block, then the Schur complement of the border. 0, or 1 when singular."""
         cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, nw = self.nw, one = 1
         cdef char uplo = b'U'
         cdef Py_ssize_t i, j, k
         cdef double c
         if self.kind == 2:
-            try:
-                self.solve_sparse = self.factorize_sparse(np.asarray(self.S))
-            except (RuntimeError, np.linalg.LinAlgError, ValueError):
-                return 1
+            with gil:
+                try:
+                    self.solve_sparse = self.factorize_sparse(np.asarray(self.S))
+                except (RuntimeError, np.linalg.LinAlgError, ValueError):
+                    return 1
         else:
             memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
             self.chol = True
@@ -768,7 +778,7 @@ cdef class Stepper:
         for p in range(n):
             x[self.perm[p]] = t[p]
 
-    cdef void _solve_plate(self, double* b, int nrhs) except *:
+    cdef void _solve_plate(self, double* b, int nrhs) noexcept nogil:
         """A⁻¹ b in place, b being n × nrhs, column-major."""
         cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, one_ = 1
         cdef char uplo = b'U'
@@ -776,9 +786,14 @@ cdef class Stepper:
         cdef Py_ssize_t i, c
         cdef double[::1] col
         if self.kind == 2:
-            for c in range(nrhs):
-                col = np.ascontiguousarray(self.solve_sparse(np.asarray(<double[:n]> (b + c * n))))
-                memcpy(b + c * n, &col[0], n * sizeof(double))
+            with gil:
+                try:
+                    for c in range(nrhs):
+                        col = np.ascontiguousarray(self.solve_sparse(np.asarray(<double[:n]> (b + c * n))))
+                        memcpy(b + c * n, &col[0], n * sizeof(double))
+                except Exception:           # the iteration then stops as not finite
+                    for i in range(n * nrhs):
+                        b[i] = float("nan")
             return
         if self.kind == 0:
             if self.chol:
@@ -786,8 +801,6 @@ cdef class Stepper:
             else:
                 dgetrs(&trans, &n, &nrhs, &self.fac[0], &n, &self.ipiv[0], b, &n, &info)
             return
-        if self.tmp.shape[0] < n * nrhs:
-            self.tmp = np.empty(n * nrhs)
         for c in range(nrhs):               # into the band's order, all columns at once
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
@@ -799,7 +812,7 @@ cdef class Stepper:
             for i in range(n):
                 b[c * n + self.perm[i]] = self.tmp[c * n + i]
 
-    cdef void _solve(self, double* x) except *:
+    cdef void _solve(self, double* x) noexcept nogil:
         """The bordered system in place: x = (plate part n, border part nw). A matrix carried
         over from earlier steps is turned with the nodes, P = R̂ S R̂ᵀ: a thin plate's membrane
         stiffness turns with it, and an unturned one is useless after a step of fast rotation."""
@@ -809,7 +822,7 @@ cdef class Stepper:
         if self.rotated:
             self._rotate(x, False)
 
-    cdef void _solve_bordered(self, double* x) except *:
+    cdef void _solve_bordered(self, double* x) noexcept nogil:
         cdef int n = self.n, nw = self.nw, one = 1, info = 0
         cdef char trans = b'N'
         cdef Py_ssize_t i, k
@@ -990,7 +1003,7 @@ cdef class Stepper:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""
         return _weighted_norm(du, &self.weights[0], self.N)
 
-    cdef bint _refresh(self, bint carried):
+    cdef bint _refresh(self, bint carried) noexcept nogil:
         """Drop the matrix. One carried over from earlier steps that needs refreshing makes the
         next steps refresh at once, for longer after each such failure; returns False."""
         self.have_factor = False
@@ -999,13 +1012,15 @@ cdef class Stepper:
             self.skip = min(self.fails, MAX_SKIP)
         return False
 
-    cdef tuple _converged(self, int iterations, bint carried):
+    cdef int _converged(self, int iterations, bint carried) noexcept nogil:
         self.iterations += iterations
+        self.last_iterations = iterations
         if carried:
             self.fails = 0          # the matrix carried over: keep carrying
-        return CONVERGED, iterations
+        return S_CONVERGED
 
-    cdef void _save(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a, double[::1] lam):
+    cdef void _save(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a,
+                    double[::1] lam) noexcept nogil:
         cdef Py_ssize_t N = self.N
         memcpy(&self.saved[0], &u[0], N * sizeof(double))
         memcpy(&self.saved[N], &v[0], N * sizeof(double))
@@ -1014,7 +1029,8 @@ cdef class Stepper:
         if self.m:
             memcpy(&self.saved[4 * N], &lam[0], self.m * sizeof(double))
 
-    cdef void _restore(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a, double[::1] lam):
+    cdef void _restore(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a,
+                       double[::1] lam) noexcept nogil:
         cdef Py_ssize_t N = self.N
         memcpy(&u[0], &self.saved[0], N * sizeof(double))
         memcpy(&v[0], &self.saved[N], N * sizeof(double))
@@ -1034,8 +1050,20 @@ cdef class Stepper:
         kept across iterations and steps while Newton contracts by `max_rate` or better, and
         refreshed on slower contraction, a growing residual or a new step size.
         """
+        cdef bint tracing = self.trace is not None
+        cdef int status
+        with nogil:
+            status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full, tol,
+                                   max_iter, length, scale_prev, max_rate, tracing)
+        return status, self.last_iterations
+
+    cdef int _iterate(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0,
+                      const double[::1] a0, const double[::1] lam0, double[::1] u, double[::1] v,
+                      double[::1] acc, double[::1] a, double[::1] lam, double h, double am, double af,
+                      double gamma, double beta, bint full, double tol, int max_iter, double length,
+                      double scale_prev, double max_rate, bint tracing) noexcept nogil:
         cdef Py_ssize_t i
-        cdef int N = self.N, m = self.m, it = 0, status = NOT_CONVERGED, slow = 0, count = 0
+        cdef int N = self.N, m = self.m, it = 0, status = S_NOT_CONVERGED, slow = 0, count = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
@@ -1066,15 +1094,15 @@ cdef class Stepper:
         for it in range(1, max_iter + 1):
             need = full or not self.have_factor
             t0 = _now()
-            with nogil:
-                self._residual(&u[0], &v[0], &acc[0], lp, 1.0, need, full, bp, gp)
+            self._residual(&u[0], &v[0], &acc[0], lp, 1.0, need, full, bp, gp)
             t1 = _now()
             self.t_assembly += t1 - t0
             # Measured against the last converged state and the applied loads, not this
             # iterate's own forces, which could be anything.
             scale = max(scale_prev, self.external)
-            if self.trace is not None:
-                self.trace.append(("R", it, need, self.res_norm, scale))
+            if tracing:
+                with gil:
+                    self.trace.append(("R", it, need, self.res_norm, scale))
             if reused and not self.res_norm < GROWTH * previous:
                 # An increment from a reused matrix made things worse (a rotation turns the old
                 # membrane stiffness against the motion): take it back, and refresh the matrix
@@ -1088,14 +1116,15 @@ cdef class Stepper:
                 carried = self._refresh(carried)
                 continue
             if not (isfinite(self.res_norm) and isfinite(self.cons)):
-                status = NOT_FINITE
+                status = S_NOT_FINITE
                 break
             if self.res_norm <= tol * scale and self.cons <= lim:
                 return self._converged(it - 1, carried)
             if need:
                 if self._factorize():
                     self.have_factor = False
-                    return SINGULAR, it
+                    self.last_iterations = it
+                    return S_SINGULAR
                 self.have_factor = True
                 self.fac_bp = bp
                 self._frames(&u[0], self.Tref)
@@ -1113,8 +1142,9 @@ cdef class Stepper:
             dn = self._size(x)
             if need:
                 self._forget()
-            if self.trace is not None:
-                self.trace.append(("du", it, need, dn, last_dn))
+            if tracing:
+                with gil:
+                    self.trace.append(("du", it, need, dn, last_dn))
             # A reused matrix whose increments grow, or shrink slowly twice running (the first
             # increments of a step can shrink slowly while the matrix is good): refresh it here,
             # without this increment.
@@ -1164,10 +1194,11 @@ cdef class Stepper:
                 else:
                     error = INFINITY
             if error <= lim and self.cons <= lim:
-                self.power = self.damping_power(u, v)
+                self.power = self._damping_power(&u[0], &v[0])
                 return self._converged(it, carried)
             last_dn = dn
             previous = self.res_norm
         self.have_factor = False
         self.iterations += it
-        return status, it
+        self.last_iterations = it
+        return status
