@@ -16,7 +16,7 @@ is never densified. Python sets up and records; it does not iterate.
 """
 from cpython.pycapsule cimport PyCapsule_GetPointer
 from cython.parallel cimport prange
-from libc.math cimport INFINITY, fabs, isfinite, sqrt
+from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
 from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
@@ -59,6 +59,14 @@ cdef int MAX_SKIP = 8
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
 cdef int PARALLEL_TANGENTS = 16      # (layout "parallel_tangents")
 # Increments that Anderson acceleration of a reused matrix's iteration looks back on.
+# The slowest contraction a reused matrix is assumed to give when its increments seem to
+# shrink faster (they shrink unevenly: measured on the strip and the loaded plate, 0.2 still
+# let a step end above the Newton tolerance).
+cdef double THETA_MIN = 0.3
+# What a new Newton matrix (tangent, scatter, factorisation) costs in plain iterates (residual
+# and solve): 6–8 from 6 × 2 to 64 × 32 (bench/bench_step.py). A constant, not a clock, so
+# that a run's iterates do not depend on the machine's load.
+cdef double REFRESH_ITERATES = 6.0
 cdef int ANDERSON = 5
 
 
@@ -157,7 +165,6 @@ cdef class Stepper:
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
     cdef int fails, skip, last_iterations
-    cdef double theta                   # the contraction a reused matrix was last measured to give
     cdef public object trace            # a list to append the iterations to, for diagnosis
     cdef readonly double res_norm, cons, scale, external, power
 
@@ -248,7 +255,6 @@ cdef class Stepper:
         self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
-        self.theta = 0.5
 
     # ------------------------------------------------------------------ the plate
     cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
@@ -689,23 +695,28 @@ cdef class Stepper:
                     dgbtrf(&n, &n, &kd, &kd, &self.fac[0], &ldab, &self.ipiv[0], &info)
                 if info != 0:
                     return 1
-        if nw:
-            self.half = self.chol and self.kind != 2
-            if self.half:
-                self._half_border()
-            else:
-                memcpy(&self.Y[0], &self.W[0], n * nw * sizeof(double))
-                self._solve_plate(&self.Y[0], nw)
-                for j in range(nw):              # Σ = C − Wᵀ A⁻¹ W
-                    for i in range(nw):
-                        c = 0.0
-                        for k in range(n):
-                            c = c + self.W[i * n + k] * self.Y[j * n + k]
-                        self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
-            dgetrf(&nw, &nw, &self.Sig[0], &nw, &self.sipiv[0], &info)
-            if info != 0:
-                return 1
-        return 0
+        return self._factorize_border() if nw else 0
+
+    cdef int _factorize_border(self) noexcept nogil:
+        """The Schur complement Σ = C − Wᵀ A⁻¹ W of the border, with the plate block's factor.
+        0, or 1 when singular."""
+        cdef int n = self.n, nw = self.nw, info = 0
+        cdef Py_ssize_t i, j, k
+        cdef double c
+        self.half = self.chol and self.kind != 2
+        if self.half:
+            self._half_border()
+        else:
+            memcpy(&self.Y[0], &self.W[0], n * nw * sizeof(double))
+            self._solve_plate(&self.Y[0], nw)
+            for j in range(nw):              # Σ = C − Wᵀ A⁻¹ W
+                for i in range(nw):
+                    c = 0.0
+                    for k in range(n):
+                        c = c + self.W[i * n + k] * self.Y[j * n + k]
+                    self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
+        dgetrf(&nw, &nw, &self.Sig[0], &nw, &self.sipiv[0], &info)
+        return 1 if info != 0 else 0
 
     cdef void _half_border(self) noexcept nogil:
         """With A = UᵀU: Z = U⁻ᵀW into Y and Σ = C − ZᵀZ. The border's plate rows are one joint
@@ -999,6 +1010,21 @@ cdef class Stepper:
         return True
 
     # ------------------------------------------------------------------ one step
+    cdef bint _worth_refreshing(self, double dn, double last_dn, double lim, double rate) noexcept nogil:
+        """Whether a new matrix is cheaper than going on with this one: the iterates this one still
+        needs at its contraction θ (as the convergence test takes it) against those of a new one
+        (a refresh's cost in plain iterates, and two more)."""
+        cdef double theta, target
+        if not isfinite(last_dn) or not dn < last_dn:
+            return False
+        theta = max(max(rate, dn / last_dn), THETA_MIN)
+        if not theta < 1:
+            return False
+        target = lim * (1 - theta) / theta          # the increment that passes the test
+        if dn <= target:
+            return False
+        return log(target / dn) / log(theta) > 2 + REFRESH_ITERATES
+
     cdef double _size(self, const double* du) noexcept nogil:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""
         return _weighted_norm(du, &self.weights[0], self.N)
@@ -1063,9 +1089,10 @@ cdef class Stepper:
                       double gamma, double beta, bint full, double tol, int max_iter, double length,
                       double scale_prev, double max_rate, bint tracing) noexcept nogil:
         cdef Py_ssize_t i
-        cdef int N = self.N, m = self.m, it = 0, status = S_NOT_CONVERGED, slow = 0, count = 0
+        cdef int N = self.N, m = self.m, it = 0, status = S_NOT_CONVERGED, slow = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
+        cdef double th = 1.0, stiff = INFINITY
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
         cdef bint need, reused = False, carried
         cdef double* x = &self.rhs[0]
@@ -1138,7 +1165,8 @@ cdef class Stepper:
             for i in range(m):
                 x[N + i] = -bp * self.phi[i]
             self._solve(x)
-            self.t_solve += _now() - t1
+            t0 = _now()
+            self.t_solve += t0 - t1
             dn = self._size(x)
             if need:
                 self._forget()
@@ -1149,7 +1177,8 @@ cdef class Stepper:
             # increments of a step can shrink slowly while the matrix is good): refresh it here,
             # without this increment.
             slow = slow + 1 if not need and isfinite(last_dn) and dn > max_rate * last_dn else 0
-            if not full and not need and (slow >= 2 or (slow and dn > last_dn) or it % 8 == 0):
+            if not full and not need and (slow >= 2 or (slow and dn > last_dn) or it % 16 == 0
+                                          or self._worth_refreshing(dn, last_dn, lim, rate)):
                 if reused and self.res_norm > previous:
                     # and the reused increment that led here made the residual grow: go back
                     # to where it was smaller before refreshing
@@ -1173,27 +1202,27 @@ cdef class Stepper:
                 lam[i] += bp * x[N + i]
             # A stiff plate's residual has a round-off floor far above tol·|F|: an increment
             # below tol times the plate's size is converged all the same. On a reused matrix
-            # Newton converges linearly, with error |du|·θ/(1 − θ). A matrix's first increment
-            # takes out the predictor's error, which it does far better than the rest, so θ is
-            # measured from its second increment on (accelerated increments shrink unevenly:
-            # the slowest contraction seen with this matrix), and until then it is the one
-            # measured last (Hairer & Wanner's simplified Newton does the same).
+            # Newton converges linearly, with error |du|·θ/(1 − θ): θ is the slowest contraction
+            # seen with this matrix in this step, and at least THETA_MIN (a matrix's first
+            # increment takes out the predictor's error far better than the rest, and
+            # accelerated increments shrink unevenly). An increment that small is not enough
+            # where the matrix is stiffer than the true one in some direction: the error there
+            # hardly shows in the increments, but in the residual. So the residual must also be
+            # below what this step's first increment makes of lim (|r₁|/|du₁|·lim), times 1/θ.
             if need:
                 error = dn
+                th = 1.0
                 rate = 0.0
-                count = 1
             else:
-                count += 1
                 if isfinite(last_dn) and dn < last_dn:
-                    if count >= 3:
-                        rate = max(rate, dn / last_dn)
-                        self.theta = rate
-                        error = dn * rate / (1 - rate)
-                    else:
-                        error = dn * max(dn / last_dn, self.theta) / (1 - max(dn / last_dn, self.theta))
+                    rate = max(rate, dn / last_dn)
+                    th = max(rate, THETA_MIN)
+                    error = dn * th / (1 - th)
                 else:
                     error = INFINITY
-            if error <= lim and self.cons <= lim:
+            if it == 1:
+                stiff = self.res_norm / dn if dn > 0 else INFINITY
+            if error <= lim and self.cons <= lim and (need or self.res_norm * th <= stiff * lim):
                 self.power = self._damping_power(&u[0], &v[0])
                 return self._converged(it, carried)
             last_dn = dn

@@ -128,14 +128,22 @@ def test_modified_newton_refreshes_on_a_new_step_size():
 
 
 def test_modified_newton_takes_back_increments_that_make_things_worse():
-    # The plate falling from flat: the matrix of the last step turns the rotated membrane
-    # stiffness against the motion, so its increment is taken back and the matrix refreshed.
+    # The plate falling from flat, its carried matrix not turned with the nodes: the matrix
+    # of the last step turns the rotated membrane stiffness against the motion, so its
+    # increment is taken back and the matrix refreshed.
     system = plate("none")
-    integ, z = tip_history(system, 60, 2e-3)
+    layout = system.step_layout()
+    layout["corotate"] = False
+    integ = Integrator(system, 2e-3, 0.8)
+    integ._stepper = st = Stepper(layout)
+    P = system.point_matrix([(0.4, 0.1)])
+    s, z = integ.initial_state(), []
+    for _ in range(60):
+        s = integ.advance(s, 2e-3)
+        z.append((P @ system.full(s.u))[2])
     _, ref = tip_history(system, 60, 2e-3, newton="full", compiled=False)
-    st = integ._stepper
     assert st.rollbacks > 0
-    assert np.abs(z - ref).max() < 1e-6 * np.abs(ref).max()
+    assert np.abs(np.array(z) - ref).max() < 1e-6 * np.abs(ref).max()
 
 
 def test_a_kernel_of_another_signature_is_refused():
@@ -181,26 +189,53 @@ def test_the_newton_matrix_of_a_turned_plate_is_the_turned_matrix():
 
 @pytest.mark.parametrize("option", ["corotate", "anderson"])
 def test_a_carried_matrix_turned_and_accelerated_needs_fewer_factorisations(option):
-    # The clamped plate falling from flat, 150 steps of 2 ms (tip rotations up to ~0.01 rad a
-    # step): a carried matrix that is not turned is refreshed far more often; the
-    # trajectories agree with the full-Newton reference either way.
-    system = plate("none")
-    _, ref = tip_history(system, 150, 2e-3, newton="full", compiled=False)
+    # The ν = 0 strip of bench/vs_exudyn.py released flat, 0.4 s at dt = 1 ms (tip rotations
+    # of ~0.01 rad a step): a carried matrix not turned with the nodes has to be refreshed
+    # about every step; turned, every few steps. Anderson acceleration saves iterations and
+    # refreshes. Either way the trajectory is the full-Newton one.
+    system = PlateModel(0.4, 0.2, 4e-4, 6, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")])
+    _, ref = tip_history(system, 400, 1e-3, newton="full")
     counts = {}
     for on in (False, True):
         layout = system.step_layout()
         layout[option] = on
-        integ = Integrator(system, 2e-3, 0.8)
+        integ = Integrator(system, 1e-3, 0.8)
         integ._stepper = st = Stepper(layout)
         P = system.point_matrix([(0.4, 0.1)])
         s, z = integ.initial_state(), []
         with single_thread_blas():
-            for _ in range(150):
-                s = integ.advance(s, 2e-3)
+            for _ in range(400):
+                s = integ.advance(s, 1e-3)
                 z.append((P @ system.full(s.u))[2])
-        assert np.abs(np.array(z) - ref).max() < 1e-6 * np.abs(ref).max()
+        # each step converges to tol·length = 4e-9 m: what 400 of them let accumulate
+        assert np.abs(np.array(z) - ref).max() < 400 * 4e-9
         counts[on] = (st.factorizations, st.iterations)
     if option == "corotate":
-        assert counts[True][0] < 0.8 * counts[False][0], counts    # measured 153 against 211
+        assert counts[True][0] < 0.5 * counts[False][0], counts
+    else:      # a refresh costs about five iterates on this mesh
+        assert sum(np.multiply(counts[True], (5, 1))) < sum(np.multiply(counts[False], (5, 1))), counts
+
+
+@pytest.mark.parametrize("kind", ["strip", "mechanism"])
+def test_every_modified_newton_step_ends_within_the_newton_tolerance(kind):
+    # From each state of a modified-Newton run (carried, turned, accelerated matrices), the
+    # step's exact solution (full Newton to 1e-13) is within tol·length = 4e-9 m of where
+    # the step stopped, in the metre-weighted norm of its convergence test. (Increments of
+    # a matrix stiffer than the true one in some direction shrink long before the error does:
+    # this failed at up to 1e-7 m before the residual was checked too.)
+    if kind == "strip":
+        system, dt = PlateModel(0.4, 0.2, 4e-4, 6, 1, 7554, 189e9, nu12=0.0,
+                                boundaries=[("p1=0", "clamped")]), 1e-3
     else:
-        assert sum(counts[True]) < sum(counts[False]), counts
+        system, dt = mechanism("fixed"), 2e-3
+    w = system.increment_weights()
+    exact = Integrator(system, dt, 0.8, newton="full", tol=1e-13, max_iter=80)
+    integ = Integrator(system, dt, 0.8)
+    s, errors = integ.initial_state(), []
+    with single_thread_blas():
+        for _ in range(200):
+            new = integ.advance(s, dt)
+            errors.append(np.linalg.norm(w * (new.u - exact.step(s, dt).u)))
+            s = new
+    assert max(errors) < 1e-8 * system.length
+    assert integ._stepper.factorizations < 200 * (0.5 if kind == "strip" else 2.5)   # and was carried
