@@ -19,7 +19,8 @@ defaults otherwise (modified Newton with Jacobian reuse, dense LU, one thread) b
 relative tolerance 1e-6: its default 1e-8 collapses its step size on this problem.
 
 Each wall time is the whole run: model set-up, integration, and the tip history kept in
-memory (ancf also writes its CSV files and summary.json). The tip is the middle of the free
+memory (ancf also writes its CSV files and summary.json); each side's modules are imported
+before its clock starts. The tip is the middle of the free
 edge (x = 0.4 m, y = 0.1 m): for the cable its last node, for Exudyn's plate the mean of the
 two free-edge nodes (the ν = 0 strip bends cylindrically, so they move together). Printed:
 a markdown table, and for each run the largest difference of the tip's z between ancf and
@@ -72,8 +73,9 @@ def run_ancf(case_file, t_end, out):
     case = ancf.load_case(str(HERE / "cases" / case_file))
     case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=t_end),
                                output=dataclasses.replace(case.output, vtk_every=0, plot=False))
+    run = ancf.run          # the library imported before the clock starts, as Exudyn is
     t0 = time.perf_counter()
-    ancf.run(case, out=out, progress=False)
+    run(case, out=out, progress=False)
     wall = time.perf_counter() - t0
     data = np.genfromtxt(Path(out) / "points.csv", delimiter=",", names=True)
     return wall, data["t"], data["z1"]
@@ -214,6 +216,12 @@ def compare(run, scale):
             "max_dz": dz.max(), "t_max_dz": common[dz.argmax()]}
 
 
+def ratio(ancf_wall, peer_wall):
+    """ancf wall / peer wall, and where ancf is faster also how many times."""
+    r = ancf_wall / peer_wall
+    return f"{r:.2f}×" if r >= 0.5 else f"{r:.3f}× ({1 / r:.0f}× faster)"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1/10 of the time spans (a smoke run)")
@@ -242,8 +250,8 @@ def main():
             print(f"| {run.label} | {PEER_NAMES[run.peer]} | {err} | | | | | | |", flush=True)
             continue
         label = c["run"] if scale == 1.0 else f"{c['run']} (--quick: {c['t_end']:g} s)"
-        print(f"| {label} | {c['peer']} | {c['ancf_1']:.2f} | {c['ancf_2']:.2f} | {c['peer_wall']:.2f} | "
-              f"{c['ancf_1'] / c['peer_wall']:.2f}×, {c['ancf_2'] / c['peer_wall']:.2f}× | "
+        print(f"| {label} | {c['peer']} | {c['ancf_1']:.3f} | {c['ancf_2']:.3f} | {c['peer_wall']:.2f} | "
+              f"{ratio(c['ancf_1'], c['peer_wall'])}, {ratio(c['ancf_2'], c['peer_wall'])} | "
               f"{c['low_ancf'][0]:.5f} at {c['low_ancf'][1]:.3f} | {c['low_peer'][0]:.5f} at {c['low_peer'][1]:.3f} | "
               f"{c['max_dz']:.2e} at {c['t_max_dz']:.3f} |", flush=True)
 

@@ -15,7 +15,17 @@ class SimulationError(RuntimeError):
 
 def single_thread_blas():
     """A context in which BLAS runs on one thread: the element kernels' OpenMP loop has the
-    cores, and a multi-threaded BLAS waiting beside it slows both several times over."""
+    cores, and a multi-threaded BLAS waiting beside it slows both several times over. Where
+    the environment already says one thread to OpenBLAS and MKL (their own variables, or
+    OMP_NUM_THREADS, which they follow without them), nothing is done: threadpoolctl's scan of the loaded
+    libraries costs 10–15 ms, a tenth of a short run."""
+    import contextlib
+    import os
+    env = os.environ
+    openblas = env.get("OPENBLAS_NUM_THREADS") or env.get("GOTO_NUM_THREADS") or env.get("OMP_NUM_THREADS")
+    mkl = env.get("MKL_NUM_THREADS") or env.get("OMP_NUM_THREADS")
+    if openblas == "1" and mkl == "1":
+        return contextlib.nullcontext()
     from threadpoolctl import threadpool_limits
     return threadpool_limits(limits=1, user_api="blas")
 
