@@ -11,22 +11,29 @@ from .printer import KernelPrinter, flop_count
 DEFAULT_OPTIONS = {"curvature_normalization": "cubed"}
 # The element loop's stack buffers hold up to this many Gauss points along each side.
 MAX_GAUSS = 10
+# Gauss points the force loop evaluates ∂W at together (a SIMD register of doubles, AVX2):
+# the pointwise gradient is straight-line scalar code, which the compiler puts on the vector
+# lanes only when it is a loop over points.
+LANES = 4
 # Component pairs (c, cc), c <= cc, of the symmetric tangent's 3×3 blocks: the element loop
 # computes these and mirrors the rest.
 COMPONENT_PAIRS = tuple((c, c) for c in range(3)) + tuple((c, cc) for c in range(3) for cc in range(c + 1, 3))
 
 
-def pointwise(name, args, outputs, slots, doc):
+def pointwise(name, args, outputs, slots, doc, lanes=None):
     """CSE the outputs [(lhs, expr)] together and print them against the slot map.
 
-    `args` is the C argument list of the emitted function (inputs, then outputs).
+    `args` is the C argument list of the emitted function (inputs, then outputs). With
+    `lanes` = (count, lane_slots, lane_lhs), the same CSE is printed a second time for
+    `count` points at once: lane_slots maps the point's symbols to slots indexed by the
+    loop variable `lane`, lane_lhs are the outputs' slots likewise.
     """
     lhs = [l for l, _ in outputs]
     exprs = [e for _, e in outputs]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="none")
     printer = KernelPrinter(slots)
     ops = sum(flop_count(e) for _, e in temps) + sum(flop_count(e) for e in reduced)
-    return {
+    spec = {
         "name": name,
         "args": args,
         "doc": doc,
@@ -34,6 +41,13 @@ def pointwise(name, args, outputs, slots, doc):
         "outputs": [[l, printer.doprint(e)] for l, e in zip(lhs, reduced)],
         "ops": int(ops),
     }
+    if lanes:
+        count, lane_slots, lane_lhs = lanes
+        lp = KernelPrinter(lane_slots)
+        spec["lanes"] = {"count": count,
+                         "temporaries": [[lp.doprint(s), lp.doprint(e)] for s, e in temps],
+                         "outputs": [[l, lp.doprint(e)] for l, e in zip(lane_lhs, reduced)]}
+    return spec
 
 
 def _slots(symbols, array):
@@ -53,7 +67,9 @@ def energy_kernels(normalization):
     return [
         pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)"),
         pointwise("energy_gradient", QP + "double* g", [(f"g[{i}]", e) for i, e in enumerate(grad)], slots,
-                  "∂W/∂q (15)"),
+                  "∂W/∂q (15)",
+                  lanes=(LANES, {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")},
+                         [f"g[{i * LANES} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",
                   [(f"g[{i}]", e) for i, e in enumerate(grad)] + upper, slots,
                   "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)"),
@@ -199,6 +215,7 @@ def plate_spec(options=None, workers=1):
         "orders": [list(o) for o in hermite.LOCAL_VECTOR_ORDERS],
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
         "max_gauss": MAX_GAUSS,
+        "lanes": LANES,
         "pairs": [list(p) for p in COMPONENT_PAIRS],
         "buffers": element_loop(),
         "kernels": {k["name"]: k for k in groups["kernels"]},

@@ -1,6 +1,6 @@
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: init.py.jinja
-# inputs: sha256 4bb940f6a13df86a1d93d7489e2a0d8da56f8cd06be9831d438d56af25d64b88
+# inputs: sha256 ead5db5eb77d74da2927eb1f1d253bdcec61bff49a359e19d619070d452812b0
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13, body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Compiled kernels emitted from ancf.derive (plate_kernels, multibody_kernels), and the

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 2a6e53699453116bbfb51081edd952ab5b51a842ac522822e76e4d119fe2f549
+# inputs: sha256 667b2b916a9789b0e52e80b79d0bc9d2fd721da10e2bcc4b3bcdf983bba4ba6d
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -133,6 +133,180 @@ cdef inline void _energy_gradient(const double* q, const double* P, double* g) n
     g[12] = t11*t21 + t38*t74
     g[13] = t13*t21 + t38*t75
     g[14] = t16*t21 + t38*t76
+
+cdef inline void _energy_gradient_lanes(const double* q, const double* P, double* g) noexcept nogil:
+    # ∂W/∂q (15) at 4 points, [slot][point]; 431 operations a point
+    cdef double t0
+    cdef double t1
+    cdef double t2
+    cdef double t3
+    cdef double t4
+    cdef double t5
+    cdef double t6
+    cdef double t7
+    cdef double t8
+    cdef double t9
+    cdef double t10
+    cdef double t11
+    cdef double t12
+    cdef double t13
+    cdef double t14
+    cdef double t15
+    cdef double t16
+    cdef double t17
+    cdef double t18
+    cdef double t19
+    cdef double t20
+    cdef double t21
+    cdef double t22
+    cdef double t23
+    cdef double t24
+    cdef double t25
+    cdef double t26
+    cdef double t27
+    cdef double t28
+    cdef double t29
+    cdef double t30
+    cdef double t31
+    cdef double t32
+    cdef double t33
+    cdef double t34
+    cdef double t35
+    cdef double t36
+    cdef double t37
+    cdef double t38
+    cdef double t39
+    cdef double t40
+    cdef double t41
+    cdef double t42
+    cdef double t43
+    cdef double t44
+    cdef double t45
+    cdef double t46
+    cdef double t47
+    cdef double t48
+    cdef double t49
+    cdef double t50
+    cdef double t51
+    cdef double t52
+    cdef double t53
+    cdef double t54
+    cdef double t55
+    cdef double t56
+    cdef double t57
+    cdef double t58
+    cdef double t59
+    cdef double t60
+    cdef double t61
+    cdef double t62
+    cdef double t63
+    cdef double t64
+    cdef double t65
+    cdef double t66
+    cdef double t67
+    cdef double t68
+    cdef double t69
+    cdef double t70
+    cdef double t71
+    cdef double t72
+    cdef double t73
+    cdef double t74
+    cdef double t75
+    cdef double t76
+    cdef int lane
+    for lane in range(4):
+        t0 = 2.0*q[0 + lane]
+        t1 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[4 + lane]*q[4 + lane]) + ((1.0/2.0))*(q[8 + lane]*q[8 + lane]) + (-1.0/2.0)
+        t2 = P[0]*t1
+        t3 = ((1.0/2.0))*(q[12 + lane]*q[12 + lane]) + ((1.0/2.0))*(q[16 + lane]*q[16 + lane]) + ((1.0/2.0))*(q[20 + lane]*q[20 + lane]) + (-1.0/2.0)
+        t4 = P[3]*t3
+        t5 = P[2]*(((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])
+        t6 = 2.0*q[12 + lane]
+        t7 = 6.0/(P[4]*P[4])
+        t8 = q[52 + lane]*q[20 + lane]
+        t9 = q[4 + lane]*q[20 + lane]
+        t10 = q[8 + lane]*q[16 + lane]
+        t11 = -t10 + t9
+        t12 = q[0 + lane]*q[20 + lane]
+        t13 = q[8 + lane]*q[12 + lane] - t12
+        t14 = q[0 + lane]*q[16 + lane]
+        t15 = q[4 + lane]*q[12 + lane]
+        t16 = t14 - t15
+        t17 = q[24 + lane]*t11 + q[28 + lane]*t13 + q[32 + lane]*t16
+        t18 = (t11*t11) + (t13*t13) + (t16*t16)
+        t19 = 1.0/((t18*t18*t18))
+        t20 = P[3]*t19
+        t21 = t17*t20
+        t22 = q[16 + lane]*q[32 + lane]
+        t23 = q[20 + lane]*q[28 + lane]
+        t24 = q[48 + lane]*t11 + q[52 + lane]*t13 + q[56 + lane]*t16
+        t25 = t20*t24
+        t26 = 1.0/((t18*t18*t18*t18))
+        t27 = 6.0*t16
+        t28 = t26*(-q[16 + lane]*t27 + 6.0*q[20 + lane]*t13)
+        t29 = q[40 + lane]*t13 + q[44 + lane]*t16 + q[36 + lane]*t11
+        t30 = P[2]*(t29*t29)
+        t31 = 2.0*q[20 + lane]
+        t32 = P[2]*t19*t29
+        t33 = ((1.0/2.0))*P[0]
+        t34 = (t17*t17)*t33
+        t35 = t17*t19*t33
+        t36 = ((1.0/2.0))*P[1]
+        t37 = (t24*t24)*t36
+        t38 = t19*t24*t36
+        t39 = P[3]*t17*t24
+        t40 = 2.0*q[4 + lane]
+        t41 = 2.0*q[16 + lane]
+        t42 = q[48 + lane]*q[20 + lane]
+        t43 = q[56 + lane]*q[12 + lane]
+        t44 = q[12 + lane]*q[32 + lane]
+        t45 = q[12 + lane]*t27 - 6.0*q[20 + lane]*t11
+        t46 = t26*t30
+        t47 = 2.0*q[44 + lane]
+        t48 = t26*t45
+        t49 = 2.0*q[8 + lane]
+        t50 = q[48 + lane]*q[16 + lane]
+        t51 = q[12 + lane]*q[28 + lane]
+        t52 = q[16 + lane]*q[24 + lane]
+        t53 = 6.0*t13
+        t54 = -q[12 + lane]*t53 + 6.0*q[16 + lane]*t11
+        t55 = 2.0*q[36 + lane]
+        t56 = 2.0*q[40 + lane]
+        t57 = t26*t54
+        t58 = P[3]*t1
+        t59 = P[1]*t3
+        t60 = q[4 + lane]*q[56 + lane]
+        t61 = q[4 + lane]*q[32 + lane]
+        t62 = q[4 + lane]*t27 - q[8 + lane]*t53
+        t63 = t26*t62
+        t64 = q[0 + lane]*q[56 + lane]
+        t65 = q[48 + lane]*q[8 + lane]
+        t66 = q[0 + lane]*q[32 + lane]
+        t67 = q[8 + lane]*q[24 + lane]
+        t68 = -q[0 + lane]*t27 + 6.0*q[8 + lane]*t11
+        t69 = t26*t68
+        t70 = q[0 + lane]*q[52 + lane]
+        t71 = q[0 + lane]*q[28 + lane]
+        t72 = q[0 + lane]*t53 - 6.0*q[4 + lane]*t11
+        t73 = t26*t72
+        t74 = -2.0*t10 + 2.0*t9
+        t75 = 2.0*q[8 + lane]*q[12 + lane] - 2.0*t12
+        t76 = 2.0*t14 - 2.0*t15
+        g[0 + lane] = t21*(q[56 + lane]*q[16 + lane] - t8) + t25*(t22 - t23) + t28*t30 + t28*t34 + t28*t37 + t28*t39 + t32*(-q[40 + lane]*t31 + 2.0*q[44 + lane]*q[16 + lane]) + t35*(2.0*t22 - 2.0*t23) + t38*(2.0*q[56 + lane]*q[16 + lane] - 2.0*t8) + t7*(t0*t2 + t0*t4 + t5*t6)
+        g[4 + lane] = t21*(t42 - t43) + t25*(q[20 + lane]*q[24 + lane] - t44) + t32*(-q[12 + lane]*t47 + 2.0*q[20 + lane]*q[36 + lane]) + t34*t48 + t35*(2.0*q[20 + lane]*q[24 + lane] - 2.0*t44) + t37*t48 + t38*(2.0*t42 - 2.0*t43) + t39*t48 + t45*t46 + t7*(t2*t40 + t4*t40 + t41*t5)
+        g[8 + lane] = t21*(q[52 + lane]*q[12 + lane] - t50) + t25*(t51 - t52) + t32*(q[12 + lane]*t56 - q[16 + lane]*t55) + t34*t57 + t35*(2.0*t51 - 2.0*t52) + t37*t57 + t38*(2.0*q[52 + lane]*q[12 + lane] - 2.0*t50) + t39*t57 + t46*t54 + t7*(t2*t49 + t31*t5 + t4*t49)
+        g[12 + lane] = t21*(q[52 + lane]*q[8 + lane] - t60) + t25*(q[8 + lane]*q[28 + lane] - t61) + t32*(-q[4 + lane]*t47 + 2.0*q[40 + lane]*q[8 + lane]) + t34*t63 + t35*(2.0*q[8 + lane]*q[28 + lane] - 2.0*t61) + t37*t63 + t38*(2.0*q[52 + lane]*q[8 + lane] - 2.0*t60) + t39*t63 + t46*t62 + t7*(t0*t5 + t58*t6 + t59*t6)
+        g[16 + lane] = t21*(t64 - t65) + t25*(t66 - t67) + t32*(q[0 + lane]*t47 - q[8 + lane]*t55) + t34*t69 + t35*(2.0*t66 - 2.0*t67) + t37*t69 + t38*(2.0*t64 - 2.0*t65) + t39*t69 + t46*t68 + t7*(t40*t5 + t41*t58 + t41*t59)
+        g[20 + lane] = t21*(q[4 + lane]*q[48 + lane] - t70) + t25*(q[4 + lane]*q[24 + lane] - t71) + t32*(-q[0 + lane]*t56 + 2.0*q[4 + lane]*q[36 + lane]) + t34*t73 + t35*(2.0*q[4 + lane]*q[24 + lane] - 2.0*t71) + t37*t73 + t38*(2.0*q[4 + lane]*q[48 + lane] - 2.0*t70) + t39*t73 + t46*t72 + t7*(t31*t58 + t31*t59 + t49*t5)
+        g[24 + lane] = t11*t25 + t35*t74
+        g[28 + lane] = t13*t25 + t35*t75
+        g[32 + lane] = t16*t25 + t35*t76
+        g[36 + lane] = t32*t74
+        g[40 + lane] = t32*t75
+        g[44 + lane] = t32*t76
+        g[48 + lane] = t11*t21 + t38*t74
+        g[52 + lane] = t13*t21 + t38*t75
+        g[56 + lane] = t16*t21 + t38*t76
 
 cdef inline void _energy_hessian(const double* q, const double* P, double* g, double* H) noexcept nogil:
     # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric); 2259 operations after CSE
@@ -993,10 +1167,14 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                    double* U, double* Q, double* K) noexcept nogil:
     # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
     # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # The force alone takes the points 4 at a time (_energy_gradient_lanes).
     cdef double T[360]   # [o2][i][g2][c]: e contracted along p2
     cdef double S[360]   # [o2][i][g2][c]: point forces contracted along p1
     cdef double q[15]
     cdef double g[15]
+    cdef double qb[60]   # [slot][lane]: q at the points of a batch
+    cdef double gb[60]
+    cdef int npts = n1 * n2, p0, pt, lane, step = 4 if mode == 1 else 1
     cdef double H[225]
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
@@ -1017,36 +1195,50 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
         memset(S, 0, sizeof(S))
     if mode == 2:
         memset(Kl, 0, sizeof(Kl))
-    for g1 in range(n1):
-        for g2 in range(n2):
-            w = wA[g1] * wB[g2]
+    p0 = 0
+    while p0 < npts:
+        # a batch's last points repeat the element's last one (their results are not used)
+        for lane in range(step):
+            pt = min(p0 + lane, npts - 1)
+            g1 = pt // n2
+            g2 = pt - g1 * n2
             for c in range(3):
                 s = 0.0
                 for i in range(4):
                     s = s + A[(1 * n1 + g1) * 4 + i] * T[((0 * 4 + i) * 10 + g2) * 3 + c]
-                q[0 + c] = s
+                qb[(0 + c) * 4 + lane] = s
                 s = 0.0
                 for i in range(4):
                     s = s + A[(0 * n1 + g1) * 4 + i] * T[((1 * 4 + i) * 10 + g2) * 3 + c]
-                q[3 + c] = s
+                qb[(3 + c) * 4 + lane] = s
                 s = 0.0
                 for i in range(4):
                     s = s + A[(2 * n1 + g1) * 4 + i] * T[((0 * 4 + i) * 10 + g2) * 3 + c]
-                q[6 + c] = s
+                qb[(6 + c) * 4 + lane] = s
                 s = 0.0
                 for i in range(4):
                     s = s + A[(1 * n1 + g1) * 4 + i] * T[((1 * 4 + i) * 10 + g2) * 3 + c]
-                q[9 + c] = s
+                qb[(9 + c) * 4 + lane] = s
                 s = 0.0
                 for i in range(4):
                     s = s + A[(0 * n1 + g1) * 4 + i] * T[((2 * 4 + i) * 10 + g2) * 3 + c]
-                q[12 + c] = s
+                qb[(12 + c) * 4 + lane] = s
+        if mode == 1:
+            _energy_gradient_lanes(qb, P, gb)
+        for lane in range(min(step, npts - p0)):
+            pt = p0 + lane
+            g1 = pt // n2
+            g2 = pt - g1 * n2
+            w = wA[g1] * wB[g2]
+            for i in range(15):
+                q[i] = qb[i * 4 + lane]
             if mode == 0:
                 _energy_density(q, P, &W)
                 U[0] = U[0] + w * W
                 continue
             if mode == 1:
-                _energy_gradient(q, P, g)
+                for i in range(15):
+                    g[i] = gb[i * 4 + lane]
             else:
                 _energy_hessian(q, P, g, H)
             for i in range(4):
@@ -1089,6 +1281,7 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
             for k in range(16):
                 for idx in range(96):
                     Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+        p0 += step
     if mode == 0:
         return
     for i in range(4):
