@@ -64,12 +64,11 @@ def energy_kernels(normalization):
     n = len(q)
     upper = [(f"H[{i * n + j}] = H[{j * n + i}]" if i != j else f"H[{i * n + j}]", e)
              for (i, j), e in hess.items()]
+    lane_slots = {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")}
     return [
         pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)"),
         pointwise("energy_gradient", QP + "double* g", [(f"g[{i}]", e) for i, e in enumerate(grad)], slots,
-                  "∂W/∂q (15)",
-                  lanes=(LANES, {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")},
-                         [f"g[{i * LANES} + lane]" for i in range(n)])),
+                  "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",
                   [(f"g[{i}]", e) for i, e in enumerate(grad)] + upper, slots,
                   "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)"),
