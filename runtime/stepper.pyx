@@ -54,8 +54,6 @@ cdef int MAX_BODY = 7
 cdef int JOINT_ROWS = 11
 # A reused matrix's increment is taken back when the residual grows by this factor.
 cdef double GROWTH = 1.5
-# Steps that refresh the matrix at once after carried-over ones failed (grows with each failure).
-cdef int MAX_SKIP = 8
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
 cdef int PARALLEL_TANGENTS = 16      # (layout "parallel_tangents")
 # Increments that Anderson acceleration of a reused matrix's iteration looks back on.
@@ -164,7 +162,7 @@ cdef class Stepper:
     cdef public bint have_factor
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
-    cdef int fails, skip, last_iterations
+    cdef int last_iterations
     cdef public object trace            # a list to append the iterations to, for diagnosis
     cdef readonly double res_norm, cons, scale, external, power
 
@@ -1029,20 +1027,9 @@ cdef class Stepper:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""
         return _weighted_norm(du, &self.weights[0], self.N)
 
-    cdef bint _refresh(self, bint carried) noexcept nogil:
-        """Drop the matrix. One carried over from earlier steps that needs refreshing makes the
-        next steps refresh at once, for longer after each such failure; returns False."""
-        self.have_factor = False
-        if carried:
-            self.fails += 1
-            self.skip = min(self.fails, MAX_SKIP)
-        return False
-
-    cdef int _converged(self, int iterations, bint carried) noexcept nogil:
+    cdef int _converged(self, int iterations) noexcept nogil:
         self.iterations += iterations
         self.last_iterations = iterations
-        if carried:
-            self.fails = 0          # the matrix carried over: keep carrying
         return S_CONVERGED
 
     cdef void _save(self, double[::1] u, double[::1] v, double[::1] acc, double[::1] a,
@@ -1094,7 +1081,7 @@ cdef class Stepper:
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
         cdef double th = 1.0, stiff = INFINITY
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
-        cdef bint need, reused = False, carried
+        cdef bint need, reused = False
         cdef double* x = &self.rhs[0]
         cdef double* lp = &lam[0] if m else NULL
         # Predictor: q̈ and λ held; a, q and v from the generalized-α recurrences.
@@ -1108,14 +1095,11 @@ cdef class Stepper:
         if self.have_factor and self.fac_bp != bp:
             self.have_factor = False        # factorised for another step size
             self.refreshes_dt += 1
-        if self.have_factor and self.skip > 0:
-            # The last steps' matrices did not carry over: refresh at the predictor right away,
-            # and try carrying one over again after a few steps.
-            self.skip -= 1
-            self.have_factor = False
-        carried = self.have_factor
+        # A matrix that needed refreshing in the last step is carried all the same: turned
+        # with the nodes it usually serves (refreshing at once after such a step, as the
+        # first version did, cost a factorisation in 40 % of the loaded plate's steps).
         self._forget()
-        self.rotated = carried and self.corotate
+        self.rotated = self.have_factor and self.corotate
         if self.rotated:
             self._turn(&u[0])            # at the predictor, for the whole step
         for it in range(1, max_iter + 1):
@@ -1140,13 +1124,13 @@ cdef class Stepper:
                 previous, last_dn = self.saved_norms[0], self.saved_norms[1]
                 reused = False
                 self.rollbacks += 1
-                carried = self._refresh(carried)
+                self.have_factor = False
                 continue
             if not (isfinite(self.res_norm) and isfinite(self.cons)):
                 status = S_NOT_FINITE
                 break
             if self.res_norm <= tol * scale and self.cons <= lim:
-                return self._converged(it - 1, carried)
+                return self._converged(it - 1)
             if need:
                 if self._factorize():
                     self.have_factor = False
@@ -1184,7 +1168,7 @@ cdef class Stepper:
                     # to where it was smaller before refreshing
                     self._restore(u, v, acc, a, lam)
                     self.rollbacks += 1
-                carried = self._refresh(carried)
+                self.have_factor = False
                 last_dn, reused, slow = INFINITY, False, 0
                 continue
             reused = not need
@@ -1224,7 +1208,7 @@ cdef class Stepper:
                 stiff = self.res_norm / dn if dn > 0 else INFINITY
             if error <= lim and self.cons <= lim and (need or self.res_norm * th <= stiff * lim):
                 self.power = self._damping_power(&u[0], &v[0])
-                return self._converged(it, carried)
+                return self._converged(it)
             last_dn = dn
             previous = self.res_norm
         self.have_factor = False

@@ -176,8 +176,12 @@ def test_a_failed_run_resumes_from_its_last_converged_state(tmp_path, reference,
         a, b = (out / name).read_text(), (reference["body"] / name).read_text()
         assert a.splitlines()[:27] == b.splitlines()[:27], name      # the same up to the failure
         if name.endswith(".csv"):
+            # The resumed run makes a new Newton matrix, so its iterates differ within the
+            # Newton tolerance: positions by tol·length = 4e-9 m a step, the velocities of
+            # fields.csv by γ/(βh) times that, 4e-6 m/s at dt = 2 ms.
             x, y = table(out / name), table(reference["body"] / name)
-            assert x.shape == y.shape and np.allclose(x, y, rtol=0, atol=1e-7), name
+            atol = 4e-6 if name == "fields.csv" else 1e-7
+            assert x.shape == y.shape and np.allclose(x, y, rtol=0, atol=atol), name
     assert sorted(os.listdir(out / "vtk")) == sorted(os.listdir(reference["body"] / "vtk"))
     assert (out / "displacements.png").stat().st_size > 10_000     # drawn from all the rows
     same_end(out, reference["body"], atol=2.5e-8)
