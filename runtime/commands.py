@@ -182,6 +182,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         except OSError as err:
             error = error or (f"writing the results in {Path(out)} failed at t = {state.t:.6g} s: "
                               f"{describe(err)}")
+        except Exception as err:  # a fault of ours in the writer: the summary still says so
+            error = error or (f"unexpected {type(err).__name__} while closing the results in {Path(out)}: "
+                              f"{err}")
     state = at[0]
     interrupted = stop is not None and stop.signum is not None and not error
     if interrupted:

@@ -96,7 +96,24 @@ def _collection_rows(t, names):
 
 
 FRAMES_AHEAD = 8       # frames handed to the writer thread and not yet written, at most
-SWITCH_INTERVAL_S = 5e-4   # the GIL's switch interval while the writer runs
+SWITCH_INTERVAL_S = 5e-4   # the GIL's switch interval while a writer runs
+_writers = {"running": 0, "interval": None}
+
+
+def _writers_started():
+    # The steps give up the GIL while they iterate and need it back at once: with the
+    # default 5 ms switch interval they would wait for a writer at each step. Process-wide,
+    # so set by the first writer and put back by the last.
+    if _writers["running"] == 0:
+        _writers["interval"] = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
+    _writers["running"] += 1
+
+
+def _writers_stopped():
+    _writers["running"] -= 1
+    if _writers["running"] == 0:
+        sys.setswitchinterval(_writers["interval"])
 
 
 class VTKSeries:
@@ -104,8 +121,9 @@ class VTKSeries:
     rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd).
 
     Frames are written by a thread of their own, beside the steps (which leave Python while
-    they iterate): a frame costs as much as a few steps. `flush` waits for them; an error
-    of the writer is raised by the next write, flush or close.
+    they iterate): a frame costs as much as a few steps. `flush` waits for them. An error of
+    the writer is raised by the next write or flush (and by close, if nothing raised it
+    before); `failed` stays true, so that no checkpoint lists frames past it.
     """
 
     def __init__(self, out, model, per_element=4):
@@ -118,6 +136,7 @@ class VTKSeries:
         self.frames, self._rows, self._written = [], [], -float("inf")
         self._done = 0                          # frames written (the collection lists only those)
         self._queue, self._thread, self._error = queue.Queue(FRAMES_AHEAD), None, None
+        self._reported = False
 
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
@@ -128,10 +147,7 @@ class VTKSeries:
             names.append(f"bodies_{len(self.frames):05d}.vtu")
         self.frames.append((t, names))
         if self._thread is None:
-            # The steps give up the GIL while they iterate and need it back at once: with the
-            # default 5 ms switch interval they would wait for the writer at each iterate.
-            self._interval = sys.getswitchinterval()
-            sys.setswitchinterval(SWITCH_INTERVAL_S)
+            _writers_started()
             self._thread = threading.Thread(target=self._writer, name="ancf-vtk", daemon=True)
             self._thread.start()
         self._queue.put((t, names, np.array(x), None if v is None else np.array(v),
@@ -163,9 +179,14 @@ class VTKSeries:
             if item is None:
                 return
 
-    def _raise(self):
-        # Raised again by every later call: a checkpoint must not pass a frame that failed.
-        if self._error is not None:
+    @property
+    def failed(self):
+        """Whether a frame could not be written."""
+        return self._error is not None
+
+    def _raise(self, again=True):
+        if self._error is not None and (again or not self._reported):
+            self._reported = True
             raise self._error
 
     def flush(self):
@@ -192,11 +213,13 @@ class VTKSeries:
         frames written (plate.pvd)."""
         if self._thread is not None:
             self._queue.put(None)
-            self._thread.join()
-            self._thread = None
-            sys.setswitchinterval(self._interval)
+            try:
+                self._thread.join()
+            finally:
+                self._thread = None
+                _writers_stopped()
         self._collection()
-        self._raise()
+        self._raise(again=False)
 
     def _collection(self):
         self._written = time.perf_counter()

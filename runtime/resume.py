@@ -164,6 +164,8 @@ class Checkpoints:
         if force and step == self.step or not force and now - self.written < self.wait:
             return
         if recorder.vtk:
+            if recorder.vtk.failed:     # no checkpoint past a frame that is not there
+                return
             recorder.vtk.flush()        # the frames it lists are on disk (or this raises)
         arrays = {k: getattr(state, k) for k in _STATE}
         arrays.update({k: np.float64(getattr(state, k)) for k in _SCALARS})

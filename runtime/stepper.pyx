@@ -164,6 +164,7 @@ cdef class Stepper:
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
     cdef int last_iterations
     cdef public object trace            # a list to append the iterations to, for diagnosis
+    cdef object pending                 # an exception raised where the GIL was taken back
     cdef readonly double res_norm, cons, scale, external, power
 
     def __init__(self, layout):
@@ -199,7 +200,6 @@ cdef class Stepper:
         self.ldab = 3 * st.kd + 1
         self.S = np.zeros(st.size)
         self.fac = np.zeros(st.size if self.kind != 2 else 1)
-        self.tmp = np.zeros(self.n)
         self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
         self.factorize_sparse = st.factorize
         # border
@@ -619,6 +619,8 @@ cdef class Stepper:
     def residual(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double load=1.0,
                  bint tangent=False, double bp=0.0, double gp=0.0):
         """(r, phi) at (q, v, q̈, λ): a check of the compiled residual against the Python one."""
+        if tangent:
+            self.have_factor = False        # the border is overwritten: the factor no longer matches it
         self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, load, tangent, True, bp, gp)
         return np.array(self.r), np.array(self.phi[:self.m])
 
@@ -626,6 +628,7 @@ cdef class Stepper:
                       double gp, bint exact=True):
         """(plate block values in the storage, W (n × nw), C (nw × nw)) of the Newton matrix at
         (q, v, q̈, λ), for checks against the Python assembly (StorageMap.to_dense)."""
+        self.have_factor = False            # the border is overwritten: the factor no longer matches it
         self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, 1.0, True, exact, bp, gp)
         n, nw = self.n, self.nw
         return (np.array(self.S), np.array(self.W[:n * nw]).reshape(nw, n).T,
@@ -677,6 +680,9 @@ cdef class Stepper:
                     self.solve_sparse = self.factorize_sparse(np.asarray(self.S))
                 except (RuntimeError, np.linalg.LinAlgError, ValueError):
                     return 1
+                except BaseException as err:    # noqa: BLE001 (raised by step() once the GIL is back)
+                    self.pending = err
+                    return 2
         else:
             memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
             self.chol = True
@@ -800,7 +806,8 @@ cdef class Stepper:
                     for c in range(nrhs):
                         col = np.ascontiguousarray(self.solve_sparse(np.asarray(<double[:n]> (b + c * n))))
                         memcpy(b + c * n, &col[0], n * sizeof(double))
-                except Exception:           # the iteration then stops as not finite
+                except BaseException as err:    # noqa: BLE001 (raised by step(); the iteration stops)
+                    self.pending = err
                     for i in range(n * nrhs):
                         b[i] = float("nan")
             return
@@ -1068,6 +1075,10 @@ cdef class Stepper:
         with nogil:
             status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full, tol,
                                    max_iter, length, scale_prev, max_rate, tracing)
+        if self.pending is not None:        # an exception of the sparse factoriser (or Ctrl-C in it)
+            err, self.pending = self.pending, None
+            self.have_factor = False
+            raise err
         return status, self.last_iterations
 
     cdef int _iterate(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0,
@@ -1135,7 +1146,7 @@ cdef class Stepper:
                 if self._factorize():
                     self.have_factor = False
                     self.last_iterations = it
-                    return S_SINGULAR
+                    return S_SINGULAR           # (or an exception, which step() raises)
                 self.have_factor = True
                 self.fac_bp = bp
                 self._frames(&u[0], self.Tref)
@@ -1192,7 +1203,8 @@ cdef class Stepper:
             # accelerated increments shrink unevenly). An increment that small is not enough
             # where the matrix is stiffer than the true one in some direction: the error there
             # hardly shows in the increments, but in the residual. So the residual must also be
-            # below what this step's first increment makes of lim (|r₁|/|du₁|·lim), times 1/θ.
+            # below what the first increments of this step and of each new matrix make of lim
+            # (the least |r|/|du|, times lim), times 1/θ.
             if need:
                 error = dn
                 th = 1.0
@@ -1204,8 +1216,8 @@ cdef class Stepper:
                     error = dn * th / (1 - th)
                 else:
                     error = INFINITY
-            if it == 1:
-                stiff = self.res_norm / dn if dn > 0 else INFINITY
+            if (it == 1 or need) and dn > 0:
+                stiff = min(stiff, self.res_norm / dn)
             if error <= lim and self.cons <= lim and (need or self.res_norm * th <= stiff * lim):
                 self.power = self._damping_power(&u[0], &v[0])
                 return self._converged(it)

@@ -1,5 +1,6 @@
 """Fields on the VTK frames against closed forms, the bodies' block, fields.csv, `ancf animate`."""
 import csv
+import json
 import shutil
 from pathlib import Path
 
@@ -333,9 +334,9 @@ def test_body_size_and_output_fields_are_validated():
 
 
 def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collection(tmp_path, monkeypatch):
-    # Frames are written by a thread: its error comes back at the next write, flush or close
-    # (and again at each later one, so that no checkpoint lists a frame that is not there),
-    # and plate.pvd lists the frames written before it.
+    # Frames are written by a thread: its error comes back at the next write or flush (and
+    # `failed` stays true, so that no checkpoint lists a frame that is not there), and
+    # plate.pvd lists the frames written before it.
     model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
     real, calls = meshio.Mesh.write, []
 
@@ -352,8 +353,29 @@ def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collecti
         series.flush()
     with pytest.raises(OSError, match="No space left"):
         series.write(0.3, model.x0)
-    with pytest.raises(OSError, match="No space left"):
-        series.close()
+    series.close()              # already reported: closing does not raise it a third time
+    assert series.failed
     listed = (tmp_path / "plate.pvd").read_text()
     assert "plate_00001.vtu" in listed and "plate_00002.vtu" not in listed
     assert sorted(p.name for p in (tmp_path / "vtk").iterdir()) == ["plate_00000.vtu", "plate_00001.vtu"]
+
+
+def test_a_writer_fault_mid_run_ends_in_a_failed_summary(tmp_path, monkeypatch, capsys):
+    # Not an OSError: a fault of ours in the frame writer. The run stops, says so, and keeps
+    # its summary and rows; the last checkpoint is from before the frame.
+    real, calls = meshio.Mesh.write, []
+
+    def write(self, path, *args, **kw):
+        calls.append(path)
+        if len(calls) == 5:
+            raise ValueError("a test fault")
+        return real(self, path, *args, **kw)
+    monkeypatch.setattr(meshio.Mesh, "write", write)
+    case = Path(load_case("free_plate").source).read_text().replace("t_end = 1.0", "t_end = 0.2")
+    path, out = tmp_path / "case.toml", tmp_path / "o"
+    path.write_text(case.replace("n1 = 6", "n1 = 2").replace("n2 = 2", "n2 = 1"))
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and "ValueError" in summary["error"] and "a test fault" in summary["error"]
+    assert (out / "points.csv").read_text().count("\n") > 1
+    assert "a test fault" in capsys.readouterr().err

@@ -239,3 +239,20 @@ def test_every_modified_newton_step_ends_within_the_newton_tolerance(kind):
             s = new
     assert max(errors) < 1e-8 * system.length
     assert integ._stepper.factorizations < 200 * (0.5 if kind == "strip" else 2.5)   # and was carried
+
+
+@pytest.mark.parametrize("error", [TypeError, KeyboardInterrupt])
+def test_an_exception_of_the_sparse_factoriser_reaches_the_caller(error):
+    # The iteration runs without the GIL and takes it back for the sparse factoriser: what
+    # that raises (a fault, or Ctrl-C) comes out of the step, not a stale factor.
+    system = plate("none")
+    layout = system.step_layout(storage="sparse")
+
+    def factorize(values):
+        raise error("from the factoriser")
+    layout["storage"].factorize = factorize
+    integ = Integrator(system, 2e-3, 0.8)
+    integ._stepper = Stepper(layout)
+    with pytest.raises(error, match="from the factoriser"):
+        integ.advance(integ.initial_state(), 2e-3)
+    assert not integ._stepper.have_factor
