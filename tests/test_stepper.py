@@ -64,16 +64,19 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
     assert np.abs(A - A_ref).max() < 1e-9 * np.abs(A_ref).max()
 
 
+@pytest.mark.parametrize("newton", ["full", "modified"])
 @pytest.mark.parametrize("storage", ["dense", "banded", "sparse"])
-def test_every_storage_gives_the_same_steps(storage):
+def test_every_storage_gives_the_same_steps(storage, newton):
+    # (modified: the turned, accelerated matrix through the half border (dense, banded) and
+    # through A⁻¹W with CHOLMOD (sparse) takes the same iterates)
     system = mechanism("fixed")
     runs = {}
     for kind in ("dense", storage):
-        integ = Integrator(system, 2e-3, 0.8, newton="full")
+        integ = Integrator(system, 2e-3, 0.8, newton=newton)
         integ._stepper = Stepper(system.step_layout(storage=kind))
         s = integ.initial_state()
         with single_thread_blas():
-            for _ in range(20):
+            for _ in range(60 if newton == "modified" else 20):
                 s = integ.advance(s, 2e-3)
         runs[kind] = s.u
     assert np.abs(runs[storage] - runs["dense"]).max() < 1e-11
