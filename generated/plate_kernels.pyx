@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 667b2b916a9789b0e52e80b79d0bc9d2fd721da10e2bcc4b3bcdf983bba4ba6d
+# inputs: sha256 e8f52580f6da509bb0adeaf1f586e6d044e071660f716832210203dedd9101f4
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -1172,6 +1172,7 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
     cdef double S[360]   # [o2][i][g2][c]: point forces contracted along p1
     cdef double q[15]
     cdef double g[15]
+    cdef double acc[12]
     cdef double qb[60]   # [slot][lane]: q at the points of a batch
     cdef double gb[60]
     cdef int npts = n1 * n2, p0, pt, lane, step = 4 if mode == 1 else 1
@@ -1284,14 +1285,19 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
         p0 += step
     if mode == 0:
         return
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
     for i in range(4):
-        for j in range(4):
-            for c in range(3):
-                s = 0.0
-                for o in range(3):
-                    for g2 in range(n2):
-                        s = s + B[(o * n2 + g2) * 4 + j] * S[((o * 4 + i) * 10 + g2) * 3 + c]
-                Q[(4 * i + j) * 3 + c] = s
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(n2):
+                for j in range(4):
+                    s = B[(o * n2 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 10 + g2) * 3 + c]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
     if mode == 2:
         for k in range(16):
             for l in range(16):
