@@ -66,7 +66,8 @@ def energy_kernels(normalization):
              for (i, j), e in hess.items()]
     lane_slots = {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")}
     return [
-        pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)"),
+        pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)",
+                  lanes=(LANES, lane_slots, ["W[lane]"])),
         pointwise("energy_gradient", QP + "double* g", [(f"g[{i}]", e) for i, e in enumerate(grad)], slots,
                   "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",

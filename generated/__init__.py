@@ -1,6 +1,6 @@
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: init.py.jinja
-# inputs: sha256 ead5db5eb77d74da2927eb1f1d253bdcec61bff49a359e19d619070d452812b0
+# inputs: sha256 afdecac5f81e7fc4fd65ca8b4f4d38fcee7bc138dddec1e3638f12f8a0756347
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13, body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Compiled kernels emitted from ancf.derive (plate_kernels, multibody_kernels), and the

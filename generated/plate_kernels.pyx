@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 e8f52580f6da509bb0adeaf1f586e6d044e071660f716832210203dedd9101f4
+# inputs: sha256 90db3fe3195fb715b01cb0efc27c94b212d555d06516ff7c6b7c2cff8fccc7e1
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -38,6 +38,30 @@ cdef inline void _energy_density(const double* q, const double* P, double* W) no
     cdef double t7 = ((1.0/2.0))*t5
     cdef double t8 = q[12]*t3 + q[13]*t4 + q[14]*t2
     W[0] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[10]*t4 + q[11]*t2 + q[9]*t3)*(q[10]*t4 + q[11]*t2 + q[9]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])*(((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])) + P[1]*(t1*t1))/(P[4]*P[4])
+
+cdef inline void _energy_density_lanes(const double* q, const double* P, double* W) noexcept nogil:
+    # W(q; P) at 4 points, [slot][point]; 95 operations a point
+    cdef double t0
+    cdef double t1
+    cdef double t2
+    cdef double t3
+    cdef double t4
+    cdef double t5
+    cdef double t6
+    cdef double t7
+    cdef double t8
+    cdef int lane
+    for lane in range(4):
+        t0 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[4 + lane]*q[4 + lane]) + ((1.0/2.0))*(q[8 + lane]*q[8 + lane]) + (-1.0/2.0)
+        t1 = ((1.0/2.0))*(q[12 + lane]*q[12 + lane]) + ((1.0/2.0))*(q[16 + lane]*q[16 + lane]) + ((1.0/2.0))*(q[20 + lane]*q[20 + lane]) + (-1.0/2.0)
+        t2 = q[0 + lane]*q[16 + lane] - q[4 + lane]*q[12 + lane]
+        t3 = q[4 + lane]*q[20 + lane] - q[8 + lane]*q[16 + lane]
+        t4 = -q[0 + lane]*q[20 + lane] + q[8 + lane]*q[12 + lane]
+        t5 = 1.0/((((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))))
+        t6 = q[24 + lane]*t3 + q[28 + lane]*t4 + q[32 + lane]*t2
+        t7 = ((1.0/2.0))*t5
+        t8 = q[48 + lane]*t3 + q[52 + lane]*t4 + q[56 + lane]*t2
+        W[lane] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)*(q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])*(((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])) + P[1]*(t1*t1))/(P[4]*P[4])
 
 cdef inline void _energy_gradient(const double* q, const double* P, double* g) noexcept nogil:
     # ∂W/∂q (15); 431 operations after CSE
@@ -1167,7 +1191,7 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                    double* U, double* Q, double* K) noexcept nogil:
     # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
     # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
-    # The force alone takes the points 4 at a time (_energy_gradient_lanes).
+    # The energy and the force alone take the points 4 at a time (the _lanes kernels).
     cdef double T[360]   # [o2][i][g2][c]: e contracted along p2
     cdef double S[360]   # [o2][i][g2][c]: point forces contracted along p1
     cdef double q[15]
@@ -1175,12 +1199,13 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
     cdef double acc[12]
     cdef double qb[60]   # [slot][lane]: q at the points of a batch
     cdef double gb[60]
-    cdef int npts = n1 * n2, p0, pt, lane, step = 4 if mode == 1 else 1
+    cdef double Wb[4]
+    cdef int npts = n1 * n2, p0, pt, lane, step = 4 if mode != 2 else 1
     cdef double H[225]
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double W, w, s, nk
+    cdef double w, s, nk
     cdef int o, i, j, c, cc, g1, g2, d, dd, k, l, idx
     for o in range(3):
         for i in range(4):
@@ -1224,23 +1249,24 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 for i in range(4):
                     s = s + A[(0 * n1 + g1) * 4 + i] * T[((2 * 4 + i) * 10 + g2) * 3 + c]
                 qb[(12 + c) * 4 + lane] = s
-        if mode == 1:
+        if mode == 0:
+            _energy_density_lanes(qb, P, Wb)
+        elif mode == 1:
             _energy_gradient_lanes(qb, P, gb)
         for lane in range(min(step, npts - p0)):
             pt = p0 + lane
             g1 = pt // n2
             g2 = pt - g1 * n2
             w = wA[g1] * wB[g2]
-            for i in range(15):
-                q[i] = qb[i * 4 + lane]
             if mode == 0:
-                _energy_density(q, P, &W)
-                U[0] = U[0] + w * W
+                U[0] = U[0] + w * Wb[lane]
                 continue
             if mode == 1:
                 for i in range(15):
                     g[i] = gb[i * 4 + lane]
             else:
+                for i in range(15):
+                    q[i] = qb[i * 4 + lane]
                 _energy_hessian(q, P, g, H)
             for i in range(4):
                 for c in range(3):
