@@ -19,7 +19,7 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpotrf, dpotrs,
                                          dtbtrs, dtrtrs)
 
 import numpy as np
@@ -761,13 +761,52 @@ cdef class Stepper:
 
     cdef void _triangular(self, double* b, char trans) noexcept nogil:
         """b = U⁻ᵀb (trans 'T') or U⁻¹b ('N') for the plate block's Cholesky factor, b in its order."""
-        cdef int n = self.n, kd = self.kd, ldab = self.ldab, info = 0, one = 1
+        cdef int n = self.n, info = 0, one = 1
         cdef char uplo = b'U'
         cdef char diag = b'N'
         if self.kind == 0:
             dtrtrs(&uplo, &trans, &diag, &n, &one, &self.fac[0], &n, b, &n, &info)
+        elif trans == b'T':
+            self._band_forward(b)
         else:
-            dtbtrs(&uplo, &trans, &diag, &n, &kd, &one, &self.fac[kd], &ldab, b, &n, &info)
+            self._band_backward(b)
+
+    # The band's triangular solves written out: LAPACK's (dtbsv) calls a BLAS dot or axpy per
+    # column, and on a band of a few dozen that call costs more than its arithmetic (a tenth of
+    # the strip's run under perf). Both sweep the columns of U, stored contiguously.
+    cdef void _band_forward(self, double* b) noexcept nogil:
+        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac[2kd + i − j + j·ldab])."""
+        cdef int n = self.n, kd = self.kd, ldab = self.ldab, i, j, i0
+        cdef const double* col
+        cdef double s0, s1, s2, s3
+        for j in range(n):
+            col = &self.fac[2 * kd - j + j * ldab]       # col[i] = U(i, j)
+            i0 = j - kd if j > kd else 0
+            s0 = s1 = s2 = s3 = 0.0                      # four sums: one is a chain of dependent adds
+            i = i0
+            while i + 4 <= j:
+                s0 = s0 + col[i] * b[i]
+                s1 = s1 + col[i + 1] * b[i + 1]
+                s2 = s2 + col[i + 2] * b[i + 2]
+                s3 = s3 + col[i + 3] * b[i + 3]
+                i = i + 4
+            while i < j:
+                s0 = s0 + col[i] * b[i]
+                i = i + 1
+            b[j] = (b[j] - ((s0 + s1) + (s2 + s3))) / col[j]
+
+    cdef void _band_backward(self, double* b) noexcept nogil:
+        """b = U⁻¹ b for the banded Cholesky factor."""
+        cdef int n = self.n, kd = self.kd, ldab = self.ldab, i, j, i0
+        cdef const double* col
+        cdef double x
+        for j in range(n - 1, -1, -1):
+            col = &self.fac[2 * kd - j + j * ldab]
+            i0 = j - kd if j > kd else 0
+            x = b[j] / col[j]
+            b[j] = x
+            for i in range(i0, j):
+                b[i] = b[i] - col[i] * x
 
     cdef void _solve_half(self, double* x) noexcept nogil:
         """The bordered system in place through Z = U⁻ᵀW: y = U⁻ᵀf, Σz = g − Zᵀy, x = U⁻¹(y − Zz)."""
@@ -821,7 +860,9 @@ cdef class Stepper:
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
         if self.chol:
-            dpbtrs(&uplo, &n, &kd, &nrhs, &self.fac[kd], &ldab, &self.tmp[0], &n, &info)
+            for c in range(nrhs):
+                self._band_forward(&self.tmp[c * n])
+                self._band_backward(&self.tmp[c * n])
         else:
             dgbtrs(&trans, &n, &kd, &kd, &nrhs, &self.fac[0], &ldab, &self.ipiv[0], &self.tmp[0], &n, &info)
         for c in range(nrhs):
