@@ -4,6 +4,7 @@
     python bench/vs_exudyn.py             # the three runs of issue 7 (about 2-4 min today)
     python bench/vs_exudyn.py --quick     # the same at 1/10 of the time spans
     python bench/vs_exudyn.py --runs strip6   # only some runs (strip6, plate6, strip12m)
+    python bench/vs_exudyn.py --repeat 3  # the fastest of three runs of each side (a shared machine only adds time)
 
 The strip: 0.4 × 0.2 × 0.0004 m, E = 189 GPa, ν = 0, ρ = 7554 kg/m³, clamped at x = 0,
 released flat (straight) under gravity −9.81 m/s² along its thickness. With ν = 0 it bends as
@@ -201,13 +202,20 @@ def in_subprocess(spec, threads):
     return r["wall"], np.array(r["t"]), np.array(r["z"])
 
 
-def compare(run, scale):
+def fastest(spec, threads, repeat):
+    """The fastest of `repeat` runs, each in a fresh interpreter (wall-clock noise on a shared
+    machine only ever adds time), and its tip history (the same in every run)."""
+    runs = [in_subprocess(spec, threads) for _ in range(repeat)]
+    return min(runs, key=lambda r: r[0])
+
+
+def compare(run, scale, repeat=1):
     t_end = run.t_end * scale
     spec = {"case": run.case, "t_end": t_end, "peer": run.peer, "elements": run.elements,
             "tip_mass": run.tip_mass}
-    w1, t, z = in_subprocess(dict(spec, side="ancf"), 1)
-    w2, _, _ = in_subprocess(dict(spec, side="ancf"), 2)
-    wp, tp, zp = in_subprocess(dict(spec, side="exudyn"), 1)
+    w1, t, z = fastest(dict(spec, side="ancf"), 1, repeat)
+    w2, _, _ = fastest(dict(spec, side="ancf"), 2, repeat)
+    wp, tp, zp = fastest(dict(spec, side="exudyn"), 1, repeat)
     common = t[(t >= tp[0]) & (t <= tp[-1] + 1e-12)]
     dz = np.abs(np.interp(common, t, z) - np.interp(common, tp, zp))
     return {"run": run.label, "t_end": t_end, "peer": f"{PEER_NAMES[run.peer]}, {run.elements} el."
@@ -225,6 +233,8 @@ def ratio(ancf_wall, peer_wall):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1/10 of the time spans (a smoke run)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each side and thread count, the fastest kept (default 1)")
     ap.add_argument("--runs", default=",".join(r.key for r in RUNS),
                     help="comma-separated subset of " + ", ".join(r.key for r in RUNS))
     ap.add_argument("--worker", help=argparse.SUPPRESS)
@@ -238,14 +248,15 @@ def main():
         ap.error(f"--runs: unknown {unknown}; choose from {[r.key for r in RUNS]}")
     scale = 0.1 if args.quick else 1.0
     print(f"Exudyn {exudyn.__version__}; dt = {DT * 1e3:g} ms, ρ∞ = {RHO_INF}, Exudyn Newton rtol "
-          f"{PEER_NEWTON_RTOL:g}; ratio = ancf wall / peer wall\n")
+          f"{PEER_NEWTON_RTOL:g}; ratio = ancf wall / peer wall; fastest of {max(1, args.repeat)} run(s) "
+          "each\n")
     print("| run | peer | ancf wall, 1 thread (s) | ancf wall, 2 threads (s) | peer wall (s) | "
           "ratio (1, 2 threads) | lowest tip z: ancf (m, at s) | lowest tip z: peer (m, at s) | "
           "max abs tip z difference (m, at s) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for run in (r for r in RUNS if r.key in keys):
         try:
-            c = compare(run, scale)
+            c = compare(run, scale, max(1, args.repeat))
         except RunFailed as err:     # one failed run does not take the others with it
             print(f"| {run.label} | {PEER_NAMES[run.peer]} | {err} | | | | | | |", flush=True)
             continue

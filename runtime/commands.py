@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ancf import system
+from ancf import resume, system
 from ancf.dynamic import Integrator, StepControl
 from ancf.guard import Interrupted, describe, signal_name, step_signals
 from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
@@ -104,7 +104,6 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     case (the Case being run) makes the run resumable: DIR/case.json and checkpoints in
     DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
     """
-    from ancf import resume
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
                        solver.tol, solver.max_iter)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))

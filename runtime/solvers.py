@@ -5,6 +5,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ancf import sparse_cholesky
 
@@ -41,7 +42,6 @@ BAND_FLOPS_LIMIT = 5e9
 def band_ordering(indptr, indices, n):
     """(bandwidth, order) of a symmetric CSR pattern: the natural or the reverse
     Cuthill–McKee order, whichever band is narrower."""
-    from scipy.sparse.csgraph import reverse_cuthill_mckee
     rows = np.repeat(np.arange(n), np.diff(indptr))
     pattern = sps.csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n, n))
     best = None
