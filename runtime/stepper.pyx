@@ -19,7 +19,7 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpotrf, dpotrs,
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
                                          dtbtrs, dtrtrs)
 
 import numpy as np
@@ -65,6 +65,9 @@ cdef double THETA_MIN = 0.3
 # and solve): 6–8 from 6 × 2 to 64 × 32 (bench/bench_step.py). A constant, not a clock, so
 # that a run's iterates do not depend on the machine's load.
 cdef double REFRESH_ITERATES = 6.0
+# Bandwidths up to which the banded factor's triangular solves are this file's loops, not LAPACK's
+# (bench_step: the strip's kd = 35 and the loaded plate's 59 faster here; 12 × 4's 83 slower).
+cdef int OWN_BAND = 64
 cdef int ANDERSON = 5
 
 
@@ -761,19 +764,22 @@ cdef class Stepper:
 
     cdef void _triangular(self, double* b, char trans) noexcept nogil:
         """b = U⁻ᵀb (trans 'T') or U⁻¹b ('N') for the plate block's Cholesky factor, b in its order."""
-        cdef int n = self.n, info = 0, one = 1
+        cdef int n = self.n, kd = self.kd, ldab = self.ldab, info = 0, one = 1
         cdef char uplo = b'U'
         cdef char diag = b'N'
         if self.kind == 0:
             dtrtrs(&uplo, &trans, &diag, &n, &one, &self.fac[0], &n, b, &n, &info)
+        elif self.kd > OWN_BAND:
+            dtbtrs(&uplo, &trans, &diag, &n, &kd, &one, &self.fac[kd], &ldab, b, &n, &info)
         elif trans == b'T':
             self._band_forward(b)
         else:
             self._band_backward(b)
 
-    # The band's triangular solves written out: LAPACK's (dtbsv) calls a BLAS dot or axpy per
-    # column, and on a band of a few dozen that call costs more than its arithmetic (a tenth of
-    # the strip's run under perf). Both sweep the columns of U, stored contiguously.
+    # The band's triangular solves written out, for bands up to OWN_BAND: LAPACK's (dtbsv)
+    # calls a BLAS dot or axpy per column, and on a band of a few dozen that call costs more
+    # than its arithmetic (a tenth of the strip's run under perf); on wide bands the BLAS
+    # kernels are faster. Both sweep the columns of U, stored contiguously.
     cdef void _band_forward(self, double* b) noexcept nogil:
         """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac[2kd + i − j + j·ldab])."""
         cdef int n = self.n, kd = self.kd, ldab = self.ldab, i, j, i0
@@ -859,7 +865,9 @@ cdef class Stepper:
         for c in range(nrhs):               # into the band's order, all columns at once
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
-        if self.chol:
+        if self.chol and kd > OWN_BAND:
+            dpbtrs(&uplo, &n, &kd, &nrhs, &self.fac[kd], &ldab, &self.tmp[0], &n, &info)
+        elif self.chol:
             for c in range(nrhs):
                 self._band_forward(&self.tmp[c * n])
                 self._band_backward(&self.tmp[c * n])
