@@ -12,7 +12,14 @@ and constraint rows form a small border around the plate block,
     [Wᵀ C] [z] = [g]        W: joint Hessian plate-body terms and β′Φ_qᵀ (plate rows)
 
 solved through the Schur complement C − Wᵀ A⁻¹ W, so the plate block keeps its band and
-is never densified. Python sets up and records; it does not iterate.
+is never densified. Python sets up and records; it does not iterate, and the iteration runs
+without the GIL.
+
+Modified Newton (the default) keeps the factorised matrix across iterations and steps. A thin
+plate's membrane stiffness turns with the plate, so a carried matrix is used turned with the
+nodes (P = R̂ S R̂ᵀ, R̂ each node's rotation since the matrix was made), its iterations are
+Anderson-accelerated, and a step ends only when the error estimated from the increments and
+the residual both meet the tolerance.
 """
 from cpython.pycapsule cimport PyCapsule_GetPointer
 from cython.parallel cimport prange
@@ -1116,8 +1123,10 @@ cdef class Stepper:
 
         Returns (outcome, iterations); the last iterate's residual norm, constraint norm, force
         scale and damping power are attributes. Without `full` the factorised Newton matrix is
-        kept across iterations and steps while Newton contracts by `max_rate` or better, and
-        refreshed on slower contraction, a growing residual or a new step size.
+        kept across iterations and steps (turned with the nodes), and refreshed when it
+        contracts slower than `max_rate` twice, its increments grow, the iterates it still needs
+        cost more than a new one, an increment makes the residual grow, or the step size changes.
+        An exception of the sparse factoriser (or Ctrl-C while it runs) is raised here.
         """
         cdef bint tracing = self.trace is not None
         cdef int status
