@@ -72,7 +72,10 @@ def energy_kernels(normalization):
                   "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",
                   [(f"g[{i}]", e) for i, e in enumerate(grad)] + upper, slots,
-                  "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)"),
+                  "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)",
+                  lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)] + [
+                      (f"H[{(i * n + j) * LANES} + lane] = H[{(j * n + i) * LANES} + lane]" if i != j
+                       else f"H[{(i * n + j) * LANES} + lane]") for (i, j) in hess])),
     ]
 
 

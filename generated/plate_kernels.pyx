@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 90db3fe3195fb715b01cb0efc27c94b212d555d06516ff7c6b7c2cff8fccc7e1
+# inputs: sha256 5cd7dc479f6a0c41f4e315076c0b862b74a73b7a422a549850d464096bf99997
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -898,6 +898,1002 @@ cdef inline void _energy_hessian(const double* q, const double* P, double* g, do
     H[209] = H[223] = t27*t427
     H[224] = t147*t423
 
+cdef inline void _energy_hessian_lanes(const double* q, const double* P, double* g, double* H) noexcept nogil:
+    # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric) at 4 points, [slot][point]; 2259 operations a point
+    cdef double t0
+    cdef double t1
+    cdef double t2
+    cdef double t3
+    cdef double t4
+    cdef double t5
+    cdef double t6
+    cdef double t7
+    cdef double t8
+    cdef double t9
+    cdef double t10
+    cdef double t11
+    cdef double t12
+    cdef double t13
+    cdef double t14
+    cdef double t15
+    cdef double t16
+    cdef double t17
+    cdef double t18
+    cdef double t19
+    cdef double t20
+    cdef double t21
+    cdef double t22
+    cdef double t23
+    cdef double t24
+    cdef double t25
+    cdef double t26
+    cdef double t27
+    cdef double t28
+    cdef double t29
+    cdef double t30
+    cdef double t31
+    cdef double t32
+    cdef double t33
+    cdef double t34
+    cdef double t35
+    cdef double t36
+    cdef double t37
+    cdef double t38
+    cdef double t39
+    cdef double t40
+    cdef double t41
+    cdef double t42
+    cdef double t43
+    cdef double t44
+    cdef double t45
+    cdef double t46
+    cdef double t47
+    cdef double t48
+    cdef double t49
+    cdef double t50
+    cdef double t51
+    cdef double t52
+    cdef double t53
+    cdef double t54
+    cdef double t55
+    cdef double t56
+    cdef double t57
+    cdef double t58
+    cdef double t59
+    cdef double t60
+    cdef double t61
+    cdef double t62
+    cdef double t63
+    cdef double t64
+    cdef double t65
+    cdef double t66
+    cdef double t67
+    cdef double t68
+    cdef double t69
+    cdef double t70
+    cdef double t71
+    cdef double t72
+    cdef double t73
+    cdef double t74
+    cdef double t75
+    cdef double t76
+    cdef double t77
+    cdef double t78
+    cdef double t79
+    cdef double t80
+    cdef double t81
+    cdef double t82
+    cdef double t83
+    cdef double t84
+    cdef double t85
+    cdef double t86
+    cdef double t87
+    cdef double t88
+    cdef double t89
+    cdef double t90
+    cdef double t91
+    cdef double t92
+    cdef double t93
+    cdef double t94
+    cdef double t95
+    cdef double t96
+    cdef double t97
+    cdef double t98
+    cdef double t99
+    cdef double t100
+    cdef double t101
+    cdef double t102
+    cdef double t103
+    cdef double t104
+    cdef double t105
+    cdef double t106
+    cdef double t107
+    cdef double t108
+    cdef double t109
+    cdef double t110
+    cdef double t111
+    cdef double t112
+    cdef double t113
+    cdef double t114
+    cdef double t115
+    cdef double t116
+    cdef double t117
+    cdef double t118
+    cdef double t119
+    cdef double t120
+    cdef double t121
+    cdef double t122
+    cdef double t123
+    cdef double t124
+    cdef double t125
+    cdef double t126
+    cdef double t127
+    cdef double t128
+    cdef double t129
+    cdef double t130
+    cdef double t131
+    cdef double t132
+    cdef double t133
+    cdef double t134
+    cdef double t135
+    cdef double t136
+    cdef double t137
+    cdef double t138
+    cdef double t139
+    cdef double t140
+    cdef double t141
+    cdef double t142
+    cdef double t143
+    cdef double t144
+    cdef double t145
+    cdef double t146
+    cdef double t147
+    cdef double t148
+    cdef double t149
+    cdef double t150
+    cdef double t151
+    cdef double t152
+    cdef double t153
+    cdef double t154
+    cdef double t155
+    cdef double t156
+    cdef double t157
+    cdef double t158
+    cdef double t159
+    cdef double t160
+    cdef double t161
+    cdef double t162
+    cdef double t163
+    cdef double t164
+    cdef double t165
+    cdef double t166
+    cdef double t167
+    cdef double t168
+    cdef double t169
+    cdef double t170
+    cdef double t171
+    cdef double t172
+    cdef double t173
+    cdef double t174
+    cdef double t175
+    cdef double t176
+    cdef double t177
+    cdef double t178
+    cdef double t179
+    cdef double t180
+    cdef double t181
+    cdef double t182
+    cdef double t183
+    cdef double t184
+    cdef double t185
+    cdef double t186
+    cdef double t187
+    cdef double t188
+    cdef double t189
+    cdef double t190
+    cdef double t191
+    cdef double t192
+    cdef double t193
+    cdef double t194
+    cdef double t195
+    cdef double t196
+    cdef double t197
+    cdef double t198
+    cdef double t199
+    cdef double t200
+    cdef double t201
+    cdef double t202
+    cdef double t203
+    cdef double t204
+    cdef double t205
+    cdef double t206
+    cdef double t207
+    cdef double t208
+    cdef double t209
+    cdef double t210
+    cdef double t211
+    cdef double t212
+    cdef double t213
+    cdef double t214
+    cdef double t215
+    cdef double t216
+    cdef double t217
+    cdef double t218
+    cdef double t219
+    cdef double t220
+    cdef double t221
+    cdef double t222
+    cdef double t223
+    cdef double t224
+    cdef double t225
+    cdef double t226
+    cdef double t227
+    cdef double t228
+    cdef double t229
+    cdef double t230
+    cdef double t231
+    cdef double t232
+    cdef double t233
+    cdef double t234
+    cdef double t235
+    cdef double t236
+    cdef double t237
+    cdef double t238
+    cdef double t239
+    cdef double t240
+    cdef double t241
+    cdef double t242
+    cdef double t243
+    cdef double t244
+    cdef double t245
+    cdef double t246
+    cdef double t247
+    cdef double t248
+    cdef double t249
+    cdef double t250
+    cdef double t251
+    cdef double t252
+    cdef double t253
+    cdef double t254
+    cdef double t255
+    cdef double t256
+    cdef double t257
+    cdef double t258
+    cdef double t259
+    cdef double t260
+    cdef double t261
+    cdef double t262
+    cdef double t263
+    cdef double t264
+    cdef double t265
+    cdef double t266
+    cdef double t267
+    cdef double t268
+    cdef double t269
+    cdef double t270
+    cdef double t271
+    cdef double t272
+    cdef double t273
+    cdef double t274
+    cdef double t275
+    cdef double t276
+    cdef double t277
+    cdef double t278
+    cdef double t279
+    cdef double t280
+    cdef double t281
+    cdef double t282
+    cdef double t283
+    cdef double t284
+    cdef double t285
+    cdef double t286
+    cdef double t287
+    cdef double t288
+    cdef double t289
+    cdef double t290
+    cdef double t291
+    cdef double t292
+    cdef double t293
+    cdef double t294
+    cdef double t295
+    cdef double t296
+    cdef double t297
+    cdef double t298
+    cdef double t299
+    cdef double t300
+    cdef double t301
+    cdef double t302
+    cdef double t303
+    cdef double t304
+    cdef double t305
+    cdef double t306
+    cdef double t307
+    cdef double t308
+    cdef double t309
+    cdef double t310
+    cdef double t311
+    cdef double t312
+    cdef double t313
+    cdef double t314
+    cdef double t315
+    cdef double t316
+    cdef double t317
+    cdef double t318
+    cdef double t319
+    cdef double t320
+    cdef double t321
+    cdef double t322
+    cdef double t323
+    cdef double t324
+    cdef double t325
+    cdef double t326
+    cdef double t327
+    cdef double t328
+    cdef double t329
+    cdef double t330
+    cdef double t331
+    cdef double t332
+    cdef double t333
+    cdef double t334
+    cdef double t335
+    cdef double t336
+    cdef double t337
+    cdef double t338
+    cdef double t339
+    cdef double t340
+    cdef double t341
+    cdef double t342
+    cdef double t343
+    cdef double t344
+    cdef double t345
+    cdef double t346
+    cdef double t347
+    cdef double t348
+    cdef double t349
+    cdef double t350
+    cdef double t351
+    cdef double t352
+    cdef double t353
+    cdef double t354
+    cdef double t355
+    cdef double t356
+    cdef double t357
+    cdef double t358
+    cdef double t359
+    cdef double t360
+    cdef double t361
+    cdef double t362
+    cdef double t363
+    cdef double t364
+    cdef double t365
+    cdef double t366
+    cdef double t367
+    cdef double t368
+    cdef double t369
+    cdef double t370
+    cdef double t371
+    cdef double t372
+    cdef double t373
+    cdef double t374
+    cdef double t375
+    cdef double t376
+    cdef double t377
+    cdef double t378
+    cdef double t379
+    cdef double t380
+    cdef double t381
+    cdef double t382
+    cdef double t383
+    cdef double t384
+    cdef double t385
+    cdef double t386
+    cdef double t387
+    cdef double t388
+    cdef double t389
+    cdef double t390
+    cdef double t391
+    cdef double t392
+    cdef double t393
+    cdef double t394
+    cdef double t395
+    cdef double t396
+    cdef double t397
+    cdef double t398
+    cdef double t399
+    cdef double t400
+    cdef double t401
+    cdef double t402
+    cdef double t403
+    cdef double t404
+    cdef double t405
+    cdef double t406
+    cdef double t407
+    cdef double t408
+    cdef double t409
+    cdef double t410
+    cdef double t411
+    cdef double t412
+    cdef double t413
+    cdef double t414
+    cdef double t415
+    cdef double t416
+    cdef double t417
+    cdef double t418
+    cdef double t419
+    cdef double t420
+    cdef double t421
+    cdef double t422
+    cdef double t423
+    cdef double t424
+    cdef double t425
+    cdef double t426
+    cdef double t427
+    cdef int lane
+    for lane in range(4):
+        t0 = (q[0 + lane]*q[0 + lane])
+        t1 = (q[4 + lane]*q[4 + lane])
+        t2 = (q[8 + lane]*q[8 + lane])
+        t3 = ((1.0/2.0))*t0 + ((1.0/2.0))*t1 + ((1.0/2.0))*t2 + (-1.0/2.0)
+        t4 = 2.0*P[0]
+        t5 = t3*t4
+        t6 = (q[12 + lane]*q[12 + lane])
+        t7 = (q[16 + lane]*q[16 + lane])
+        t8 = (q[20 + lane]*q[20 + lane])
+        t9 = ((1.0/2.0))*t6 + ((1.0/2.0))*t7 + ((1.0/2.0))*t8 + (-1.0/2.0)
+        t10 = 2.0*P[3]
+        t11 = t10*t9
+        t12 = P[2]*q[12 + lane]
+        t13 = q[0 + lane]*q[12 + lane]
+        t14 = q[4 + lane]*q[16 + lane]
+        t15 = q[8 + lane]*q[20 + lane]
+        t16 = t13 + t14 + t15
+        t17 = 6.0/(P[4]*P[4])
+        t18 = q[52 + lane]*q[20 + lane]
+        t19 = q[56 + lane]*q[16 + lane] - t18
+        t20 = q[4 + lane]*q[20 + lane]
+        t21 = q[8 + lane]*q[16 + lane]
+        t22 = t20 - t21
+        t23 = q[0 + lane]*q[20 + lane]
+        t24 = q[8 + lane]*q[12 + lane] - t23
+        t25 = q[0 + lane]*q[16 + lane]
+        t26 = q[4 + lane]*q[12 + lane]
+        t27 = t25 - t26
+        t28 = q[24 + lane]*t22 + q[28 + lane]*t24 + q[32 + lane]*t27
+        t29 = (t27*t27)
+        t30 = (t22*t22)
+        t31 = (t24*t24)
+        t32 = t29 + t30 + t31
+        t33 = 1.0/((t32*t32*t32))
+        t34 = P[3]*t33
+        t35 = t28*t34
+        t36 = q[16 + lane]*q[32 + lane]
+        t37 = q[20 + lane]*q[28 + lane]
+        t38 = t36 - t37
+        t39 = q[48 + lane]*t22 + q[52 + lane]*t24 + q[56 + lane]*t27
+        t40 = t34*t39
+        t41 = 1.0/((t32*t32*t32*t32))
+        t42 = 6.0*t27
+        t43 = -q[16 + lane]*t42 + 6.0*q[20 + lane]*t24
+        t44 = t41*t43
+        t45 = q[40 + lane]*t24 + q[44 + lane]*t27 + q[36 + lane]*t22
+        t46 = (t45*t45)
+        t47 = P[2]*t46
+        t48 = q[40 + lane]*q[20 + lane]
+        t49 = 2.0*q[44 + lane]*q[16 + lane] - 2.0*t48
+        t50 = P[2]*t33
+        t51 = t45*t50
+        t52 = ((1.0/2.0))*t44
+        t53 = P[0]*(t28*t28)
+        t54 = 2.0*t36 - 2.0*t37
+        t55 = P[0]*t33
+        t56 = t28*t55
+        t57 = ((1.0/2.0))*t56
+        t58 = P[1]*(t39*t39)
+        t59 = 2.0*q[56 + lane]*q[16 + lane] - 2.0*t18
+        t60 = P[1]*t33
+        t61 = t39*t60
+        t62 = ((1.0/2.0))*t61
+        t63 = t28*t44
+        t64 = P[3]*t39
+        t65 = P[2]*t16
+        t66 = q[48 + lane]*q[20 + lane]
+        t67 = q[56 + lane]*q[12 + lane]
+        t68 = t66 - t67
+        t69 = q[12 + lane]*q[32 + lane]
+        t70 = q[20 + lane]*q[24 + lane] - t69
+        t71 = 6.0*q[20 + lane]
+        t72 = q[12 + lane]*t42 - t22*t71
+        t73 = t41*t47
+        t74 = q[44 + lane]*q[12 + lane]
+        t75 = 2.0*q[20 + lane]*q[36 + lane] - 2.0*t74
+        t76 = t41*t72
+        t77 = ((1.0/2.0))*t53
+        t78 = 2.0*q[20 + lane]*q[24 + lane] - 2.0*t69
+        t79 = ((1.0/2.0))*t58
+        t80 = 2.0*t66 - 2.0*t67
+        t81 = t28*t64
+        t82 = q[48 + lane]*q[16 + lane]
+        t83 = q[52 + lane]*q[12 + lane] - t82
+        t84 = q[12 + lane]*q[28 + lane]
+        t85 = q[16 + lane]*q[24 + lane]
+        t86 = t84 - t85
+        t87 = 6.0*t24
+        t88 = -q[12 + lane]*t87 + 6.0*q[16 + lane]*t22
+        t89 = q[16 + lane]*q[36 + lane]
+        t90 = q[40 + lane]*q[12 + lane]
+        t91 = -2.0*t89 + 2.0*t90
+        t92 = t41*t88
+        t93 = 2.0*t84 - 2.0*t85
+        t94 = 2.0*q[52 + lane]*q[12 + lane] - 2.0*t82
+        t95 = t10*t3
+        t96 = 2.0*P[1]
+        t97 = t9*t96
+        t98 = q[4 + lane]*q[56 + lane]
+        t99 = q[52 + lane]*q[8 + lane] - t98
+        t100 = q[4 + lane]*q[32 + lane]
+        t101 = q[8 + lane]*q[28 + lane] - t100
+        t102 = q[4 + lane]*t42 - q[8 + lane]*t87
+        t103 = q[4 + lane]*q[44 + lane]
+        t104 = 2.0*q[40 + lane]*q[8 + lane] - 2.0*t103
+        t105 = t102*t41
+        t106 = 2.0*q[8 + lane]*q[28 + lane] - 2.0*t100
+        t107 = 2.0*q[52 + lane]*q[8 + lane] - 2.0*t98
+        t108 = q[0 + lane]*q[56 + lane]
+        t109 = q[48 + lane]*q[8 + lane]
+        t110 = t108 - t109
+        t111 = q[0 + lane]*q[32 + lane]
+        t112 = q[8 + lane]*q[24 + lane]
+        t113 = t111 - t112
+        t114 = -q[0 + lane]*t42 + 6.0*q[8 + lane]*t22
+        t115 = q[8 + lane]*q[36 + lane]
+        t116 = q[0 + lane]*q[44 + lane]
+        t117 = -2.0*t115 + 2.0*t116
+        t118 = t114*t41
+        t119 = 2.0*t111 - 2.0*t112
+        t120 = 2.0*t108 - 2.0*t109
+        t121 = q[0 + lane]*q[52 + lane]
+        t122 = q[4 + lane]*q[48 + lane] - t121
+        t123 = q[0 + lane]*q[28 + lane]
+        t124 = q[4 + lane]*q[24 + lane] - t123
+        t125 = q[0 + lane]*t87 - 6.0*q[4 + lane]*t22
+        t126 = q[0 + lane]*q[40 + lane]
+        t127 = 2.0*q[4 + lane]*q[36 + lane] - 2.0*t126
+        t128 = t125*t41
+        t129 = 2.0*q[4 + lane]*q[24 + lane] - 2.0*t123
+        t130 = 2.0*q[4 + lane]*q[48 + lane] - 2.0*t121
+        t131 = 2.0*t21
+        t132 = 2.0*t20
+        t133 = -t131 + t132
+        t134 = 2.0*t23
+        t135 = 2.0*q[8 + lane]*q[12 + lane] - t134
+        t136 = 2.0*t26
+        t137 = 2.0*t25
+        t138 = -t136 + t137
+        t139 = t11 + t5
+        t140 = 6.0*t7
+        t141 = 6.0*t8
+        t142 = -t140 - t141
+        t143 = t49*t50
+        t144 = t142*t41
+        t145 = ((1.0/2.0))*t55
+        t146 = t145*t54
+        t147 = ((1.0/2.0))*t60
+        t148 = t147*t59
+        t149 = t10*t33
+        t150 = P[0]*t54
+        t151 = 8.0*t27
+        t152 = -q[16 + lane]*t151 + 8.0*q[20 + lane]*t24
+        t153 = 1.0/((t32*t32*t32*t32*t32))
+        t154 = t153*t47
+        t155 = t154*t43
+        t156 = P[1]*t39
+        t157 = t156*t59
+        t158 = t153*t43
+        t159 = t152*t158
+        t160 = t10*t39
+        t161 = P[2]*t45
+        t162 = t161*t44
+        t163 = q[16 + lane]*t12
+        t164 = q[0 + lane]*t4
+        t165 = t34*t38
+        t166 = t19*t34
+        t167 = q[20 + lane]*q[36 + lane] - t74
+        t168 = P[3]*t63
+        t169 = t28*t76
+        t170 = P[3]*t19
+        t171 = t38*t64
+        t172 = t44*t64
+        t173 = q[12 + lane]*t151 - 8.0*q[20 + lane]*t22
+        t174 = t161*t49
+        t175 = t158*t173
+        t176 = P[0]*t78
+        t177 = t28*t52
+        t178 = ((1.0/2.0))*t150
+        t179 = t156*t80
+        t180 = ((1.0/2.0))*t157
+        t181 = 3.0*t41
+        t182 = q[12 + lane]*t181
+        t183 = q[16 + lane]*t182
+        t184 = t41*t46
+        t185 = 6.0*t184
+        t186 = t41*t81
+        t187 = q[12 + lane]*t186
+        t188 = -t89 + t90
+        t189 = t170*t28
+        t190 = 8.0*t24
+        t191 = -q[12 + lane]*t190 + 8.0*q[16 + lane]*t22
+        t192 = t158*t191
+        t193 = t28*t92
+        t194 = P[0]*t93
+        t195 = t156*t94
+        t196 = q[20 + lane]*t182
+        t197 = 6.0*t14
+        t198 = 6.0*t15
+        t199 = t197 + t198
+        t200 = q[40 + lane]*q[8 + lane] - t103
+        t201 = t199*t41
+        t202 = q[4 + lane]*t151 - q[8 + lane]*t190
+        t203 = t158*t202
+        t204 = t105*t28
+        t205 = P[0]*t106
+        t206 = t107*t156
+        t207 = q[56 + lane]*t35
+        t208 = q[56 + lane]*t61
+        t209 = q[32 + lane]*t56
+        t210 = q[32 + lane]*t40
+        t211 = 6.0*q[4 + lane]*q[12 + lane] - 12.0*t25
+        t212 = -t115 + t116
+        t213 = t211*t41
+        t214 = 2.0*t51
+        t215 = q[44 + lane]*t214
+        t216 = -q[0 + lane]*t151 + 8.0*q[8 + lane]*t22
+        t217 = t158*t216
+        t218 = t118*t28
+        t219 = P[0]*t119
+        t220 = t120*t156
+        t221 = q[8 + lane]*q[12 + lane]
+        t222 = 6.0*q[8 + lane]*q[12 + lane] - 12.0*t23
+        t223 = q[4 + lane]*q[36 + lane] - t126
+        t224 = t222*t41
+        t225 = q[52 + lane]*t35
+        t226 = q[52 + lane]*t61
+        t227 = q[28 + lane]*t56
+        t228 = q[28 + lane]*t40
+        t229 = q[40 + lane]*t214
+        t230 = q[0 + lane]*t190 - 8.0*q[4 + lane]*t22
+        t231 = t158*t230
+        t232 = t128*t28
+        t233 = P[0]*t129
+        t234 = t130*t156
+        t235 = P[0]*t177
+        t236 = q[20 + lane]*t56
+        t237 = q[20 + lane]*t40
+        t238 = q[16 + lane]*t56
+        t239 = q[16 + lane]*t40
+        t240 = q[20 + lane]*t214
+        t241 = q[16 + lane]*t214
+        t242 = t156*t52
+        t243 = q[20 + lane]*t35
+        t244 = q[20 + lane]*t61
+        t245 = q[16 + lane]*t35
+        t246 = q[16 + lane]*t61
+        t247 = 6.0*t6
+        t248 = -t141 - t247
+        t249 = t50*t75
+        t250 = t248*t41
+        t251 = t145*t78
+        t252 = t147*t80
+        t253 = t154*t72
+        t254 = t153*t72
+        t255 = t173*t254
+        t256 = t161*t75
+        t257 = q[16 + lane]*q[20 + lane]
+        t258 = q[4 + lane]*q[8 + lane]
+        t259 = t34*t68
+        t260 = t34*t70
+        t261 = P[3]*t68
+        t262 = P[3]*t169
+        t263 = t64*t76
+        t264 = t64*t70
+        t265 = t161*t76
+        t266 = t191*t254
+        t267 = ((1.0/2.0))*t176
+        t268 = ((1.0/2.0))*t169
+        t269 = ((1.0/2.0))*t179
+        t270 = ((1.0/2.0))*t76
+        t271 = t181*t257
+        t272 = q[16 + lane]*t71
+        t273 = 6.0*t25 - 12.0*t26
+        t274 = t273*t41
+        t275 = t261*t28
+        t276 = t202*t254
+        t277 = 6.0*t13
+        t278 = t198 + t277
+        t279 = t278*t41
+        t280 = t216*t254
+        t281 = q[48 + lane]*t35
+        t282 = q[48 + lane]*t61
+        t283 = q[24 + lane]*t56
+        t284 = q[24 + lane]*t40
+        t285 = 6.0*q[8 + lane]*q[16 + lane] - 12.0*t20
+        t286 = t285*t41
+        t287 = q[36 + lane]*t214
+        t288 = t230*t254
+        t289 = P[0]*t268
+        t290 = q[12 + lane]*t56
+        t291 = q[12 + lane]*t40
+        t292 = 2.0*t33*t45
+        t293 = t12*t292
+        t294 = t156*t270
+        t295 = q[12 + lane]*t35
+        t296 = q[12 + lane]*t61
+        t297 = -t140 - t247
+        t298 = t50*t91
+        t299 = t297*t41
+        t300 = t145*t93
+        t301 = t147*t94
+        t302 = t154*t88
+        t303 = t153*t88
+        t304 = t191*t303
+        t305 = t161*t91
+        t306 = t34*t86
+        t307 = t34*t83
+        t308 = -12.0*t221 + 6.0*t23
+        t309 = t308*t41
+        t310 = P[3]*t193
+        t311 = P[3]*t83
+        t312 = t64*t92
+        t313 = t64*t86
+        t314 = t161*t92
+        t315 = t202*t303
+        t316 = ((1.0/2.0))*t194
+        t317 = ((1.0/2.0))*t193
+        t318 = ((1.0/2.0))*t195
+        t319 = ((1.0/2.0))*t92
+        t320 = 6.0*t20 - 12.0*t21
+        t321 = t320*t41
+        t322 = t28*t311
+        t323 = t216*t303
+        t324 = t197 + t277
+        t325 = t324*t41
+        t326 = t230*t303
+        t327 = P[0]*t317
+        t328 = t156*t319
+        t329 = t95 + t97
+        t330 = 6.0*t1
+        t331 = 6.0*t2
+        t332 = -t330 - t331
+        t333 = t104*t50
+        t334 = t332*t41
+        t335 = t106*t145
+        t336 = t107*t147
+        t337 = t102*t154
+        t338 = t102*t153
+        t339 = t202*t338
+        t340 = t104*t161
+        t341 = P[2]*q[0 + lane]
+        t342 = q[4 + lane]*t341
+        t343 = q[12 + lane]*t96
+        t344 = t101*t34
+        t345 = t34*t99
+        t346 = P[3]*t204
+        t347 = t105*t64
+        t348 = P[3]*t99
+        t349 = t101*t64
+        t350 = t105*t161
+        t351 = t216*t338
+        t352 = ((1.0/2.0))*t205
+        t353 = ((1.0/2.0))*t204
+        t354 = ((1.0/2.0))*t206
+        t355 = ((1.0/2.0))*t105
+        t356 = q[0 + lane]*t181
+        t357 = q[4 + lane]*t356
+        t358 = 6.0*t186
+        t359 = q[0 + lane]*t358
+        t360 = q[8 + lane]*t341
+        t361 = t230*t338
+        t362 = q[8 + lane]*t356
+        t363 = P[0]*t353
+        t364 = q[8 + lane]*t56
+        t365 = q[8 + lane]*t40
+        t366 = q[4 + lane]*t56
+        t367 = q[4 + lane]*t40
+        t368 = q[8 + lane]*t214
+        t369 = q[4 + lane]*t214
+        t370 = t156*t355
+        t371 = q[8 + lane]*t35
+        t372 = q[8 + lane]*t61
+        t373 = q[4 + lane]*t35
+        t374 = q[4 + lane]*t61
+        t375 = 6.0*t0
+        t376 = -t331 - t375
+        t377 = t117*t50
+        t378 = t376*t41
+        t379 = t119*t145
+        t380 = t120*t147
+        t381 = t114*t154
+        t382 = t114*t153
+        t383 = t216*t382
+        t384 = t118*t161
+        t385 = P[2]*t258
+        t386 = t110*t34
+        t387 = t113*t34
+        t388 = P[3]*t232
+        t389 = t128*t64
+        t390 = P[3]*t218
+        t391 = t118*t64
+        t392 = t128*t161
+        t393 = t230*t382
+        t394 = ((1.0/2.0))*t218
+        t395 = ((1.0/2.0))*t232
+        t396 = ((1.0/2.0))*t118
+        t397 = ((1.0/2.0))*t128
+        t398 = t181*t258
+        t399 = P[0]*t394
+        t400 = q[0 + lane]*t56
+        t401 = q[0 + lane]*t40
+        t402 = t292*t341
+        t403 = t156*t396
+        t404 = q[0 + lane]*t35
+        t405 = q[0 + lane]*t61
+        t406 = -t330 - t375
+        t407 = t127*t50
+        t408 = t406*t41
+        t409 = t129*t145
+        t410 = t130*t147
+        t411 = t125*t230
+        t412 = t153*t411
+        t413 = t122*t34
+        t414 = P[0]*t395
+        t415 = t124*t34
+        t416 = t156*t397
+        t417 = t133*t145
+        t418 = t22*t34
+        t419 = t24*t418
+        t420 = t27*t418
+        t421 = t135*t145
+        t422 = t24*t27*t34
+        t423 = t138*t27
+        t424 = t133*t50
+        t425 = t135*t50
+        t426 = t133*t147
+        t427 = t135*t147
+        g[0 + lane] = t17*(q[0 + lane]*t11 + q[0 + lane]*t5 + t12*t16) + t19*t35 + t38*t40 + t44*t47 + t49*t51 + t52*t53 + t52*t58 + t54*t57 + t59*t62 + t63*t64
+        g[4 + lane] = t17*(q[4 + lane]*t11 + q[4 + lane]*t5 + q[16 + lane]*t65) + t35*t68 + t40*t70 + t51*t75 + t57*t78 + t62*t80 + t72*t73 + t76*t77 + t76*t79 + t76*t81
+        g[8 + lane] = t17*(q[8 + lane]*t11 + q[8 + lane]*t5 + q[20 + lane]*t65) + t35*t83 + t40*t86 + t51*t91 + t57*t93 + t62*t94 + t73*t88 + t77*t92 + t79*t92 + t81*t92
+        g[12 + lane] = t101*t40 + t102*t73 + t104*t51 + t105*t77 + t105*t79 + t105*t81 + t106*t57 + t107*t62 + t17*(q[0 + lane]*t65 + q[12 + lane]*t95 + q[12 + lane]*t97) + t35*t99
+        g[16 + lane] = t110*t35 + t113*t40 + t114*t73 + t117*t51 + t118*t77 + t118*t79 + t118*t81 + t119*t57 + t120*t62 + t17*(q[4 + lane]*t65 + q[16 + lane]*t95 + q[16 + lane]*t97)
+        g[20 + lane] = t122*t35 + t124*t40 + t125*t73 + t127*t51 + t128*t77 + t128*t79 + t128*t81 + t129*t57 + t130*t62 + t17*(q[8 + lane]*t65 + q[20 + lane]*t95 + q[20 + lane]*t97)
+        g[24 + lane] = t133*t57 + t22*t40
+        g[28 + lane] = t135*t57 + t24*t40
+        g[32 + lane] = t138*t57 + t27*t40
+        g[36 + lane] = t133*t51
+        g[40 + lane] = t135*t51
+        g[44 + lane] = t138*t51
+        g[48 + lane] = t133*t62 + t22*t35
+        g[52 + lane] = t135*t62 + t24*t35
+        g[56 + lane] = t138*t62 + t27*t35
+        H[0 + lane] = t10*t19*t63 + t142*t73 + t143*(q[44 + lane]*q[16 + lane] - t48) + t144*t77 + t144*t79 + t144*t81 + t146*t38 + t148*t19 + t149*t19*t38 + t150*t63 + t152*t155 + t157*t44 + t159*t77 + t159*t79 + t159*t81 + t160*t38*t44 + 2.0*t162*t49 + t17*(P[2]*t6 + t0*t4 + t139)
+        H[4 + lane] = H[60 + lane] = 6.0*q[16 + lane]*t187 + t143*t167 + t146*t70 + t148*t68 + t155*t173 + t162*t75 + t163*t185 + t165*t68 + t166*t70 + t168*t68 + t169*t170 + t169*t178 + t17*(q[4 + lane]*t164 + t163) + t171*t76 + t172*t70 + t174*t76 + t175*t77 + t175*t79 + t175*t81 + t176*t177 + t179*t52 + t180*t76 + t183*t53 + t183*t58
+        H[8 + lane] = H[120 + lane] = t12*t184*t71 + t143*t188 + t146*t86 + t148*t83 + t155*t191 + t162*t91 + t165*t83 + t166*t86 + t168*t83 + t17*(q[8 + lane]*t164 + q[20 + lane]*t12) + t171*t92 + t172*t86 + t174*t92 + t177*t194 + t178*t193 + t180*t92 + t187*t71 + t189*t92 + t192*t77 + t192*t79 + t192*t81 + t195*t52 + t196*t53 + t196*t58
+        H[12 + lane] = H[180 + lane] = t101*t146 + t101*t166 + t101*t172 + t104*t162 + t105*t171 + t105*t174 + t105*t180 + t105*t189 + t143*t200 + t148*t99 + t155*t202 + t165*t99 + t168*t99 + t17*(P[2]*t13 + t10*t13 + t65) + t177*t205 + t178*t204 + t199*t73 + t201*t77 + t201*t79 + t201*t81 + t203*t77 + t203*t79 + t203*t81 + t206*t52
+        H[16 + lane] = H[240 + lane] = t110*t148 + t110*t165 + t110*t168 + t113*t146 + t113*t166 + t113*t172 + t117*t162 + t118*t171 + t118*t174 + t118*t180 + t118*t189 + t143*t212 + t155*t216 + t17*(P[3]*t137 + P[2]*t26) + t177*t219 + t178*t218 + t207 + t208 + t209 + t210 + t211*t73 + t213*t77 + t213*t79 + t213*t81 + t215 + t217*t77 + t217*t79 + t217*t81 + t220*t52
+        H[20 + lane] = H[300 + lane] = t122*t148 + t122*t165 + t122*t168 + t124*t146 + t124*t166 + t124*t172 + t127*t162 + t128*t171 + t128*t174 + t128*t180 + t128*t189 + t143*t223 + t155*t230 + t17*(P[3]*t134 + P[2]*t221) + t177*t233 + t178*t232 + t222*t73 + t224*t77 + t224*t79 + t224*t81 - t225 - t226 - t227 - t228 - t229 + t231*t77 + t231*t79 + t231*t81 + t234*t52
+        H[24 + lane] = H[360 + lane] = t133*t235 + t146*t22 + t166*t22 + t172*t22
+        H[28 + lane] = H[420 + lane] = t135*t235 + t146*t24 + t166*t24 + t172*t24 - t236 - t237
+        H[32 + lane] = H[480 + lane] = t138*t235 + t146*t27 + t166*t27 + t172*t27 + t238 + t239
+        H[36 + lane] = H[540 + lane] = t133*t162 + t143*t22
+        H[40 + lane] = H[600 + lane] = t135*t162 + t143*t24 - t240
+        H[44 + lane] = H[660 + lane] = t138*t162 + t143*t27 + t241
+        H[48 + lane] = H[720 + lane] = t133*t242 + t148*t22 + t165*t22 + t168*t22
+        H[52 + lane] = H[780 + lane] = t135*t242 + t148*t24 + t165*t24 + t168*t24 - t243 - t244
+        H[56 + lane] = H[840 + lane] = t138*t242 + t148*t27 + t165*t27 + t168*t27 + t245 + t246
+        H[64 + lane] = t10*t169*t68 + t149*t68*t70 + t160*t70*t76 + t167*t249 + t169*t176 + t17*(P[2]*t7 + t1*t4 + t139) + t173*t253 + t179*t76 + t248*t73 + t250*t77 + t250*t79 + t250*t81 + t251*t70 + t252*t68 + t255*t77 + t255*t79 + t255*t81 + 2.0*t256*t76
+        H[68 + lane] = H[124 + lane] = t17*(P[2]*t257 + t258*t4) + t186*t272 + t188*t249 + t191*t253 + t193*t261 + t193*t267 + t194*t268 + t195*t270 + t251*t86 + t252*t83 + t256*t92 + t259*t86 + t260*t83 + t262*t83 + t263*t86 + t264*t92 + t265*t91 + t266*t77 + t266*t79 + t266*t81 + t269*t92 + t271*t53 + t271*t58 + t272*t73
+        H[72 + lane] = H[184 + lane] = t101*t251 + t101*t259 + t101*t263 + t104*t265 + t105*t256 + t105*t264 + t105*t269 + t105*t275 + t17*(P[3]*t136 + P[2]*t25) + t200*t249 + t202*t253 + t204*t267 + t205*t268 + t206*t270 - t207 - t208 - t209 - t210 - t215 + t252*t99 + t260*t99 + t262*t99 + t273*t73 + t274*t77 + t274*t79 + t274*t81 + t276*t77 + t276*t79 + t276*t81
+        H[76 + lane] = H[244 + lane] = t110*t252 + t110*t260 + t110*t262 + t113*t251 + t113*t259 + t113*t263 + t117*t265 + t118*t256 + t118*t264 + t118*t269 + t118*t275 + t17*(P[2]*t14 + t10*t14 + t65) + t212*t249 + t216*t253 + t218*t267 + t219*t268 + t220*t270 + t278*t73 + t279*t77 + t279*t79 + t279*t81 + t280*t77 + t280*t79 + t280*t81
+        H[80 + lane] = H[304 + lane] = t122*t252 + t122*t260 + t122*t262 + t124*t251 + t124*t259 + t124*t263 + t127*t265 + t128*t256 + t128*t264 + t128*t269 + t128*t275 + t17*(P[3]*t132 + P[2]*t21) + t223*t249 + t230*t253 + t232*t267 + t233*t268 + t234*t270 + t281 + t282 + t283 + t284 + t285*t73 + t286*t77 + t286*t79 + t286*t81 + t287 + t288*t77 + t288*t79 + t288*t81
+        H[84 + lane] = H[364 + lane] = t133*t289 + t22*t251 + t22*t259 + t22*t263 + t236 + t237
+        H[88 + lane] = H[424 + lane] = t135*t289 + t24*t251 + t24*t259 + t24*t263
+        H[92 + lane] = H[484 + lane] = t138*t289 + t251*t27 + t259*t27 + t263*t27 - t290 - t291
+        H[96 + lane] = H[544 + lane] = t133*t265 + t22*t249 + t240
+        H[100 + lane] = H[604 + lane] = t135*t265 + t24*t249
+        H[104 + lane] = H[664 + lane] = t138*t265 + t249*t27 - t293
+        H[108 + lane] = H[724 + lane] = t133*t294 + t22*t252 + t22*t260 + t22*t262 + t243 + t244
+        H[112 + lane] = H[784 + lane] = t135*t294 + t24*t252 + t24*t260 + t24*t262
+        H[116 + lane] = H[844 + lane] = t138*t294 + t252*t27 + t260*t27 + t262*t27 - t295 - t296
+        H[128 + lane] = t10*t193*t83 + t149*t83*t86 + t160*t86*t92 + t17*(P[2]*t8 + t139 + t2*t4) + t188*t298 + t191*t302 + t193*t194 + t195*t92 + t297*t73 + t299*t77 + t299*t79 + t299*t81 + t300*t86 + t301*t83 + t304*t77 + t304*t79 + t304*t81 + 2.0*t305*t92
+        H[132 + lane] = H[188 + lane] = t101*t300 + t101*t307 + t101*t312 + t104*t314 + t105*t305 + t105*t313 + t105*t318 + t17*(2.0*P[3]*t221 + P[2]*t23) + t200*t298 + t202*t302 + t204*t311 + t204*t316 + t205*t317 + t206*t319 + t225 + t226 + t227 + t228 + t229 + t301*t99 + t306*t99 + t308*t73 + t309*t77 + t309*t79 + t309*t81 + t310*t99 + t315*t77 + t315*t79 + t315*t81
+        H[136 + lane] = H[248 + lane] = t110*t301 + t110*t306 + t110*t310 + t113*t300 + t113*t307 + t113*t312 + t117*t314 + t118*t305 + t118*t313 + t118*t318 + t118*t322 + t17*(P[3]*t131 + P[2]*t20) + t212*t298 + t216*t302 + t218*t316 + t219*t317 + t220*t319 - t281 - t282 - t283 - t284 - t287 + t320*t73 + t321*t77 + t321*t79 + t321*t81 + t323*t77 + t323*t79 + t323*t81
+        H[140 + lane] = H[308 + lane] = t122*t301 + t122*t306 + t122*t310 + t124*t300 + t124*t307 + t124*t312 + t127*t314 + t128*t305 + t128*t313 + t128*t318 + t128*t322 + t17*(P[2]*t15 + t10*t15 + t65) + t223*t298 + t230*t302 + t232*t316 + t233*t317 + t234*t319 + t324*t73 + t325*t77 + t325*t79 + t325*t81 + t326*t77 + t326*t79 + t326*t81
+        H[144 + lane] = H[368 + lane] = t133*t327 + t22*t300 + t22*t307 + t22*t312 - t238 - t239
+        H[148 + lane] = H[428 + lane] = t135*t327 + t24*t300 + t24*t307 + t24*t312 + t290 + t291
+        H[152 + lane] = H[488 + lane] = t138*t327 + t27*t300 + t27*t307 + t27*t312
+        H[156 + lane] = H[548 + lane] = t133*t314 + t22*t298 - t241
+        H[160 + lane] = H[608 + lane] = t135*t314 + t24*t298 + t293
+        H[164 + lane] = H[668 + lane] = t138*t314 + t27*t298
+        H[168 + lane] = H[728 + lane] = t133*t328 + t22*t301 + t22*t306 + t22*t310 - t245 - t246
+        H[172 + lane] = H[788 + lane] = t135*t328 + t24*t301 + t24*t306 + t24*t310 + t295 + t296
+        H[176 + lane] = H[848 + lane] = t138*t328 + t27*t301 + t27*t306 + t27*t310
+        H[192 + lane] = t10*t204*t99 + t101*t105*t160 + t101*t149*t99 + t101*t335 + t105*t206 + 2.0*t105*t340 + t17*(P[2]*t0 + t329 + t6*t96) + t200*t333 + t202*t337 + t204*t205 + t332*t73 + t334*t77 + t334*t79 + t334*t81 + t336*t99 + t339*t77 + t339*t79 + t339*t81
+        H[196 + lane] = H[252 + lane] = q[4 + lane]*t359 + t110*t336 + t110*t344 + t110*t346 + t113*t335 + t113*t345 + t113*t347 + t117*t350 + t118*t340 + t118*t349 + t118*t354 + t17*(q[16 + lane]*t343 + t342) + t185*t342 + t212*t333 + t216*t337 + t218*t348 + t218*t352 + t219*t353 + t220*t355 + t351*t77 + t351*t79 + t351*t81 + t357*t53 + t357*t58
+        H[200 + lane] = H[312 + lane] = q[8 + lane]*t359 + t122*t336 + t122*t344 + t122*t346 + t124*t335 + t124*t345 + t124*t347 + t127*t350 + t128*t340 + t128*t349 + t128*t354 + t17*(q[20 + lane]*t343 + t360) + t185*t360 + t223*t333 + t230*t337 + t232*t348 + t232*t352 + t233*t353 + t234*t355 + t361*t77 + t361*t79 + t361*t81 + t362*t53 + t362*t58
+        H[204 + lane] = H[372 + lane] = t133*t363 + t22*t335 + t22*t345 + t22*t347
+        H[208 + lane] = H[432 + lane] = t135*t363 + t24*t335 + t24*t345 + t24*t347 + t364 + t365
+        H[212 + lane] = H[492 + lane] = t138*t363 + t27*t335 + t27*t345 + t27*t347 - t366 - t367
+        H[216 + lane] = H[552 + lane] = t133*t350 + t22*t333
+        H[220 + lane] = H[612 + lane] = t135*t350 + t24*t333 + t368
+        H[224 + lane] = H[672 + lane] = t138*t350 + t27*t333 - t369
+        H[228 + lane] = H[732 + lane] = t133*t370 + t22*t336 + t22*t344 + t22*t346
+        H[232 + lane] = H[792 + lane] = t135*t370 + t24*t336 + t24*t344 + t24*t346 + t371 + t372
+        H[236 + lane] = H[852 + lane] = t138*t370 + t27*t336 + t27*t344 + t27*t346 - t373 - t374
+        H[256 + lane] = t10*t110*t218 + t110*t113*t149 + t110*t380 + t113*t118*t160 + t113*t379 + 2.0*t117*t384 + t118*t220 + t17*(P[2]*t1 + t329 + t7*t96) + t212*t377 + t216*t381 + t218*t219 + t376*t73 + t378*t77 + t378*t79 + t378*t81 + t383*t77 + t383*t79 + t383*t81
+        H[260 + lane] = H[316 + lane] = t110*t388 + t113*t389 + t117*t392 + t122*t380 + t122*t387 + t122*t390 + t124*t379 + t124*t386 + t124*t391 + t127*t384 + t17*(t257*t96 + t385) + t185*t385 + t219*t395 + t220*t397 + t223*t377 + t230*t381 + t233*t394 + t234*t396 + t258*t358 + t393*t77 + t393*t79 + t393*t81 + t398*t53 + t398*t58
+        H[264 + lane] = H[376 + lane] = t133*t399 + t22*t379 + t22*t386 + t22*t391 - t364 - t365
+        H[268 + lane] = H[436 + lane] = t135*t399 + t24*t379 + t24*t386 + t24*t391
+        H[272 + lane] = H[496 + lane] = t138*t399 + t27*t379 + t27*t386 + t27*t391 + t400 + t401
+        H[276 + lane] = H[556 + lane] = t133*t384 + t22*t377 - t368
+        H[280 + lane] = H[616 + lane] = t135*t384 + t24*t377
+        H[284 + lane] = H[676 + lane] = t138*t384 + t27*t377 + t402
+        H[288 + lane] = H[736 + lane] = t133*t403 + t22*t380 + t22*t387 + t22*t390 - t371 - t372
+        H[292 + lane] = H[796 + lane] = t135*t403 + t24*t380 + t24*t387 + t24*t390
+        H[296 + lane] = H[856 + lane] = t138*t403 + t27*t380 + t27*t387 + t27*t390 + t404 + t405
+        H[320 + lane] = t10*t122*t232 + t122*t124*t149 + t122*t410 + t124*t128*t160 + t124*t409 + 2.0*t127*t392 + t128*t234 + t154*t411 + t17*(P[2]*t2 + t329 + t8*t96) + t223*t407 + t232*t233 + t406*t73 + t408*t77 + t408*t79 + t408*t81 + t412*t77 + t412*t79 + t412*t81
+        H[324 + lane] = H[380 + lane] = t133*t414 + t22*t389 + t22*t409 + t22*t413 + t366 + t367
+        H[328 + lane] = H[440 + lane] = t135*t414 + t24*t389 + t24*t409 + t24*t413 - t400 - t401
+        H[332 + lane] = H[500 + lane] = t138*t414 + t27*t389 + t27*t409 + t27*t413
+        H[336 + lane] = H[560 + lane] = t133*t392 + t22*t407 + t369
+        H[340 + lane] = H[620 + lane] = t135*t392 + t24*t407 - t402
+        H[344 + lane] = H[680 + lane] = t138*t392 + t27*t407
+        H[348 + lane] = H[740 + lane] = t133*t416 + t22*t388 + t22*t410 + t22*t415 + t373 + t374
+        H[352 + lane] = H[800 + lane] = t135*t416 + t24*t388 + t24*t410 + t24*t415 - t404 - t405
+        H[356 + lane] = H[860 + lane] = t138*t416 + t27*t388 + t27*t410 + t27*t415
+        H[384 + lane] = t22*t417
+        H[388 + lane] = H[444 + lane] = t24*t417
+        H[392 + lane] = H[504 + lane] = t27*t417
+        H[396 + lane] = H[564 + lane] = 0.0
+        H[400 + lane] = H[624 + lane] = 0.0
+        H[404 + lane] = H[684 + lane] = 0.0
+        H[408 + lane] = H[744 + lane] = t30*t34
+        H[412 + lane] = H[804 + lane] = t419
+        H[416 + lane] = H[864 + lane] = t420
+        H[448 + lane] = t24*t421
+        H[452 + lane] = H[508 + lane] = t27*t421
+        H[456 + lane] = H[568 + lane] = 0.0
+        H[460 + lane] = H[628 + lane] = 0.0
+        H[464 + lane] = H[688 + lane] = 0.0
+        H[468 + lane] = H[748 + lane] = t419
+        H[472 + lane] = H[808 + lane] = t31*t34
+        H[476 + lane] = H[868 + lane] = t422
+        H[512 + lane] = t145*t423
+        H[516 + lane] = H[572 + lane] = 0.0
+        H[520 + lane] = H[632 + lane] = 0.0
+        H[524 + lane] = H[692 + lane] = 0.0
+        H[528 + lane] = H[752 + lane] = t420
+        H[532 + lane] = H[812 + lane] = t422
+        H[536 + lane] = H[872 + lane] = t29*t34
+        H[576 + lane] = t22*t424
+        H[580 + lane] = H[636 + lane] = t24*t424
+        H[584 + lane] = H[696 + lane] = t27*t424
+        H[588 + lane] = H[756 + lane] = 0.0
+        H[592 + lane] = H[816 + lane] = 0.0
+        H[596 + lane] = H[876 + lane] = 0.0
+        H[640 + lane] = t24*t425
+        H[644 + lane] = H[700 + lane] = t27*t425
+        H[648 + lane] = H[760 + lane] = 0.0
+        H[652 + lane] = H[820 + lane] = 0.0
+        H[656 + lane] = H[880 + lane] = 0.0
+        H[704 + lane] = t423*t50
+        H[708 + lane] = H[764 + lane] = 0.0
+        H[712 + lane] = H[824 + lane] = 0.0
+        H[716 + lane] = H[884 + lane] = 0.0
+        H[768 + lane] = t22*t426
+        H[772 + lane] = H[828 + lane] = t24*t426
+        H[776 + lane] = H[888 + lane] = t27*t426
+        H[832 + lane] = t24*t427
+        H[836 + lane] = H[892 + lane] = t27*t427
+        H[896 + lane] = t147*t423
+
 cdef inline void _strain_curvature(const double* q, double* out) noexcept nogil:
     # (ε11, ε22, ε12, κ11, κ22, κ12); 64 operations after CSE
     cdef double t0 = q[0]*q[4] - q[1]*q[3]
@@ -1191,17 +2187,16 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                    double* U, double* Q, double* K) noexcept nogil:
     # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
     # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
-    # The energy and the force alone take the points 4 at a time (the _lanes kernels).
+    # The points are taken 4 at a time (the _lanes kernels, [slot][lane]).
     cdef double T[360]   # [o2][i][g2][c]: e contracted along p2
     cdef double S[360]   # [o2][i][g2][c]: point forces contracted along p1
-    cdef double q[15]
     cdef double g[15]
     cdef double acc[12]
     cdef double qb[60]   # [slot][lane]: q at the points of a batch
     cdef double gb[60]
     cdef double Wb[4]
-    cdef int npts = n1 * n2, p0, pt, lane, step = 4 if mode != 2 else 1
-    cdef double H[225]
+    cdef int npts = n1 * n2, p0, pt, lane, step = 4
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
@@ -1253,6 +2248,8 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
             _energy_density_lanes(qb, P, Wb)
         elif mode == 1:
             _energy_gradient_lanes(qb, P, gb)
+        else:
+            _energy_hessian_lanes(qb, P, gb, Hb)
         for lane in range(min(step, npts - p0)):
             pt = p0 + lane
             g1 = pt // n2
@@ -1261,13 +2258,8 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
             if mode == 0:
                 U[0] = U[0] + w * Wb[lane]
                 continue
-            if mode == 1:
-                for i in range(15):
-                    g[i] = gb[i * 4 + lane]
-            else:
-                for i in range(15):
-                    q[i] = qb[i * 4 + lane]
-                _energy_hessian(q, P, g, H)
+            for i in range(15):
+                g[i] = gb[i * 4 + lane]
             for i in range(4):
                 for c in range(3):
                     S[((0 * 4 + i) * 10 + g2) * 3 + c] += w * A[(1 * n1 + g1) * 4 + i] * g[0 + c]
@@ -1288,22 +2280,22 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
             # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 0) * 16 + l] = w * (H[(3 * d + 0) * 15 + 0] * N[0 + l] + H[(3 * d + 0) * 15 + 3] * N[16 + l] + H[(3 * d + 0) * 15 + 6] * N[32 + l] + H[(3 * d + 0) * 15 + 9] * N[48 + l] + H[(3 * d + 0) * 15 + 12] * N[64 + l])
+                    HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 1) * 16 + l] = w * (H[(3 * d + 1) * 15 + 1] * N[0 + l] + H[(3 * d + 1) * 15 + 4] * N[16 + l] + H[(3 * d + 1) * 15 + 7] * N[32 + l] + H[(3 * d + 1) * 15 + 10] * N[48 + l] + H[(3 * d + 1) * 15 + 13] * N[64 + l])
+                    HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 2) * 16 + l] = w * (H[(3 * d + 2) * 15 + 2] * N[0 + l] + H[(3 * d + 2) * 15 + 5] * N[16 + l] + H[(3 * d + 2) * 15 + 8] * N[32 + l] + H[(3 * d + 2) * 15 + 11] * N[48 + l] + H[(3 * d + 2) * 15 + 14] * N[64 + l])
+                    HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 3) * 16 + l] = w * (H[(3 * d + 0) * 15 + 1] * N[0 + l] + H[(3 * d + 0) * 15 + 4] * N[16 + l] + H[(3 * d + 0) * 15 + 7] * N[32 + l] + H[(3 * d + 0) * 15 + 10] * N[48 + l] + H[(3 * d + 0) * 15 + 13] * N[64 + l])
+                    HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 4) * 16 + l] = w * (H[(3 * d + 0) * 15 + 2] * N[0 + l] + H[(3 * d + 0) * 15 + 5] * N[16 + l] + H[(3 * d + 0) * 15 + 8] * N[32 + l] + H[(3 * d + 0) * 15 + 11] * N[48 + l] + H[(3 * d + 0) * 15 + 14] * N[64 + l])
+                    HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
             for d in range(5):
                 for l in range(16):
-                    HB[(d * 6 + 5) * 16 + l] = w * (H[(3 * d + 1) * 15 + 2] * N[0 + l] + H[(3 * d + 1) * 15 + 5] * N[16 + l] + H[(3 * d + 1) * 15 + 8] * N[32 + l] + H[(3 * d + 1) * 15 + 11] * N[48 + l] + H[(3 * d + 1) * 15 + 14] * N[64 + l])
+                    HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
             # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
             for k in range(16):
                 for idx in range(96):
