@@ -9,6 +9,7 @@ from ancf.model import PlateModel
 from ancf.multibody import Mechanism, RigidBody
 from ancf.solvers import newton_matrix, single_thread_blas
 from ancf.stepper import Stepper
+from ancf.testing import rotation
 
 rng = np.random.default_rng(5)
 DAMPING = {"none": Damping(), "mass-proportional": Damping("mass-proportional", alpha=2.0),
@@ -82,8 +83,11 @@ def test_every_storage_gives_the_same_steps(storage, newton):
     assert np.abs(runs[storage] - runs["dense"]).max() < 1e-11
 
 
-def tip_history(system, steps, dt, **kw):
+def tip_history(system, steps, dt, layout=None, **kw):
+    """(integrator, tip z after each step); `layout`: step-layout entries to override."""
     integ = Integrator(system, dt, 0.8, **kw)
+    if layout:
+        integ._stepper = Stepper({**system.step_layout(), **layout})
     P = system.plate.point_matrix([(0.4, 0.1)])
     s = integ.initial_state()
     z = []
@@ -135,18 +139,10 @@ def test_modified_newton_takes_back_increments_that_make_things_worse():
     # of the last step turns the rotated membrane stiffness against the motion, so its
     # increment is taken back and the matrix refreshed.
     system = plate("none")
-    layout = system.step_layout()
-    layout["corotate"] = False
-    integ = Integrator(system, 2e-3, 0.8)
-    integ._stepper = st = Stepper(layout)
-    P = system.point_matrix([(0.4, 0.1)])
-    s, z = integ.initial_state(), []
-    for _ in range(60):
-        s = integ.advance(s, 2e-3)
-        z.append((P @ system.full(s.u))[2])
+    integ, z = tip_history(system, 60, 2e-3, layout={"corotate": False})
     _, ref = tip_history(system, 60, 2e-3, newton="full", compiled=False)
-    assert st.rollbacks > 0
-    assert np.abs(np.array(z) - ref).max() < 1e-6 * np.abs(ref).max()
+    assert integ._stepper.rollbacks > 0
+    assert np.abs(z - ref).max() < 1e-6 * np.abs(ref).max()
 
 
 def test_a_kernel_of_another_signature_is_refused():
@@ -164,13 +160,6 @@ def test_compiled_energies_equal_the_python_sums(kind, variant):
     ref, fast = system.energies(q, v), system.energies(q, v, st)
     for key in ("kinetic", "strain", "external"):
         assert fast[key] == pytest.approx(ref[key], rel=1e-12, abs=1e-12 * max(map(abs, ref.values())))
-
-
-def rotation(axis, angle):
-    """The rotation matrix about a unit axis (Rodrigues)."""
-    k = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
 
 
 def test_the_newton_matrix_of_a_turned_plate_is_the_turned_matrix():
@@ -200,19 +189,10 @@ def test_a_carried_matrix_turned_and_accelerated_needs_fewer_factorisations(opti
     _, ref = tip_history(system, 400, 1e-3, newton="full")
     counts = {}
     for on in (False, True):
-        layout = system.step_layout()
-        layout[option] = on
-        integ = Integrator(system, 1e-3, 0.8)
-        integ._stepper = st = Stepper(layout)
-        P = system.point_matrix([(0.4, 0.1)])
-        s, z = integ.initial_state(), []
-        with single_thread_blas():
-            for _ in range(400):
-                s = integ.advance(s, 1e-3)
-                z.append((P @ system.full(s.u))[2])
+        integ, z = tip_history(system, 400, 1e-3, layout={option: on})
         # each step converges to tol·length = 4e-9 m: what 400 of them let accumulate
-        assert np.abs(np.array(z) - ref).max() < 400 * 4e-9
-        counts[on] = (st.factorizations, st.iterations)
+        assert np.abs(z - ref).max() < 400 * 4e-9
+        counts[on] = (integ._stepper.factorizations, integ._stepper.iterations)
     if option == "corotate":
         assert counts[True][0] < 0.5 * counts[False][0], counts
     else:      # a refresh costs about five iterates on this mesh
