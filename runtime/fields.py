@@ -63,6 +63,22 @@ def von_mises(s):
     return np.sqrt(s[:, 0] ** 2 - s[:, 0] * s[:, 1] + s[:, 1] ** 2 + 3 * s[:, 2] ** 2)
 
 
+class Positions:
+    """x ↦ P x for a sparse point map P (ancf.model.PlateModel.point_matrix), through the few
+    columns P uses as a dense block: a row a step is recorded, and a sparse product costs
+    more than the rest of writing it."""
+
+    DENSE_MAX = 200_000      # entries of the dense block; beyond, the sparse product
+
+    def __init__(self, P):
+        self.cols = np.unique(P.indices)
+        small = P.shape[0] * len(self.cols) <= self.DENSE_MAX
+        self.block = P[:, self.cols].toarray() if small else P[:, self.cols].tocsr()
+
+    def __call__(self, x):
+        return (self.block @ x[self.cols]).reshape(-1, 3)
+
+
 class FieldSampler:
     """All FIELDS at fixed material points of a model (a PlateModel or a Mechanism)."""
 
@@ -74,10 +90,8 @@ class FieldSampler:
         self.P = plate.point_matrix(points)
         # The kernel's local vectors q = (r_,1, r_,2, r_,11, r_,12, r_,22), in its ORDERS.
         self.Q = [plate.point_matrix(points, order) for order in ORDERS]
-        self.ref = (self.P @ plate.x0).reshape(-1, 3)
-
-    def positions(self, x):
-        return (self.P @ x).reshape(-1, 3)
+        self.positions = Positions(self.P)
+        self.ref = self.positions(plate.x0)
 
     def evaluate(self, x, xdot=None):
         """{name: (n,) or (n, 3)} at global coordinates x (and their velocities xdot, when

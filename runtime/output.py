@@ -14,23 +14,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from ancf.fields import FieldSampler, body_frames, body_mesh, columns, velocity_of
-
-
-class Positions:
-    """x ↦ P x for a sparse point map P (ancf.model.PlateModel.point_matrix), through the few
-    columns P uses as a dense block: a row a step is recorded, and a sparse product costs
-    more than the rest of writing it."""
-
-    DENSE_MAX = 200_000      # entries of the dense block; beyond, the sparse product
-
-    def __init__(self, P):
-        self.cols = np.unique(P.indices)
-        small = P.shape[0] * len(self.cols) <= self.DENSE_MAX
-        self.block = P[:, self.cols].toarray() if small else P[:, self.cols].tocsr()
-
-    def __call__(self, x):
-        return (self.block @ x[self.cols]).reshape(-1, 3)
+from ancf.fields import FieldSampler, Positions, body_frames, body_mesh, columns, velocity_of
 
 
 def point_records(model, points, x):

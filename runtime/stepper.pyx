@@ -1071,17 +1071,11 @@ cdef class Stepper:
         return True
 
     # ------------------------------------------------------------------ one step
-    cdef bint _worth_refreshing(self, double dn, double last_dn, double lim, double rate) noexcept nogil:
+    cdef bint _worth_refreshing(self, double dn, double lim, double theta) noexcept nogil:
         """Whether a new matrix is cheaper than going on with this one: the iterates this one still
-        needs at its contraction θ (as the convergence test takes it) against those of a new one
-        (a refresh's cost in plain iterates, and two more)."""
-        cdef double theta, target
-        if not isfinite(last_dn) or not dn < last_dn:
-            return False
-        theta = max(max(rate, dn / last_dn), THETA_MIN)
-        if not theta < 1:
-            return False
-        target = lim * (1 - theta) / theta          # the increment that passes the test
+        needs at its contraction θ (< 1, as the convergence test takes it) against those of a new
+        one (a refresh's cost in plain iterates, and two more)."""
+        cdef double target = lim * (1 - theta) / theta          # the increment that passes the test
         if dn <= target:
             return False
         return log(target / dn) / log(theta) > 2 + REFRESH_ITERATES
@@ -1150,7 +1144,7 @@ cdef class Stepper:
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
         cdef double th = 1.0, stiff = INFINITY
         cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
-        cdef bint need, reused = False
+        cdef bint need, reused = False, shrink
         cdef double* x = &self.rhs[0]
         cdef double* lp = &lam[0] if m else NULL
         # Predictor: q̈ and λ held; a, q and v from the generalized-α recurrences.
@@ -1230,8 +1224,12 @@ cdef class Stepper:
             # increments of a step can shrink slowly while the matrix is good): refresh it here,
             # without this increment.
             slow = slow + 1 if not need and isfinite(last_dn) and dn > max_rate * last_dn else 0
+            # The contraction of a reused matrix so far, this increment's included (for the
+            # refresh below and the convergence test after the update).
+            shrink = not need and isfinite(last_dn) and dn < last_dn
+            th = max(max(rate, dn / last_dn), THETA_MIN) if shrink else 1.0
             if not full and not need and (slow >= 2 or (slow and dn > last_dn) or it % 16 == 0
-                                          or self._worth_refreshing(dn, last_dn, lim, rate)):
+                                          or (shrink and self._worth_refreshing(dn, lim, th))):
                 if reused and self.res_norm > previous:
                     # and the reused increment that led here made the residual grow: go back
                     # to where it was smaller before refreshing
@@ -1265,15 +1263,12 @@ cdef class Stepper:
             # (the least |r|/|du|, times lim), times 1/θ.
             if need:
                 error = dn
-                th = 1.0
                 rate = 0.0
+            elif shrink:
+                rate = max(rate, dn / last_dn)
+                error = dn * th / (1 - th)
             else:
-                if isfinite(last_dn) and dn < last_dn:
-                    rate = max(rate, dn / last_dn)
-                    th = max(rate, THETA_MIN)
-                    error = dn * th / (1 - th)
-                else:
-                    error = INFINITY
+                error = INFINITY
             if (it == 1 or need) and dn > 0:
                 stiff = min(stiff, self.res_norm / dn)
             if error <= lim and self.cons <= lim and (need or self.res_norm * th <= stiff * lim):
