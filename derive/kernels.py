@@ -24,10 +24,9 @@ def pointwise(name, args, outputs, slots, doc, lanes=None):
     """CSE the outputs [(lhs, expr)] together and print them against the slot map.
 
     `args` is the C argument list of the emitted function (inputs, then outputs). With
-    `lanes` = (count, lane_slots, lane_lhs, arrays), the CSE is printed for `count` points at
-    once instead: lane_slots maps the point's symbols to slots indexed by the loop variable
-    `lane`, lane_lhs are the outputs' slots likewise, and arrays = {"in": [(name, size)],
-    "out": [(name, size)]} lets the one-point function be that kernel's first lane.
+    `lanes` = (count, lane_slots, lane_lhs), the same CSE is printed a second time for
+    `count` points at once: lane_slots maps the point's symbols to slots indexed by the
+    loop variable `lane`, lane_lhs are the outputs' slots likewise.
     """
     lhs = [l for l, _ in outputs]
     exprs = [e for _, e in outputs]
@@ -43,9 +42,9 @@ def pointwise(name, args, outputs, slots, doc, lanes=None):
         "ops": int(ops),
     }
     if lanes:
-        count, lane_slots, lane_lhs, arrays = lanes
+        count, lane_slots, lane_lhs = lanes
         lp = KernelPrinter(lane_slots)
-        spec["lanes"] = {"count": count, "inputs": arrays["in"], "arrays": arrays["out"],
+        spec["lanes"] = {"count": count,
                          "temporaries": [[lp.doprint(s), lp.doprint(e)] for s, e in temps],
                          "outputs": [[l, lp.doprint(e)] for l, e in zip(lane_lhs, reduced)]}
     return spec
@@ -66,20 +65,17 @@ def energy_kernels(normalization):
     upper = [(f"H[{i * n + j}] = H[{j * n + i}]" if i != j else f"H[{i * n + j}]", e)
              for (i, j), e in hess.items()]
     lane_slots = {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")}
-    arrays = lambda *out: {"in": [["q", n]], "out": [list(o) for o in out]}  # noqa: E731
     return [
         pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)",
-                  lanes=(LANES, lane_slots, ["W[lane]"], arrays(("W", 1)))),
+                  lanes=(LANES, lane_slots, ["W[lane]"])),
         pointwise("energy_gradient", QP + "double* g", [(f"g[{i}]", e) for i, e in enumerate(grad)], slots,
-                  "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)],
-                                       arrays(("g", n)))),
+                  "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",
                   [(f"g[{i}]", e) for i, e in enumerate(grad)] + upper, slots,
                   "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)",
                   lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)] + [
                       (f"H[{(i * n + j) * LANES} + lane] = H[{(j * n + i) * LANES} + lane]" if i != j
-                       else f"H[{(i * n + j) * LANES} + lane]") for (i, j) in hess],
-                      arrays(("g", n), ("H", n * n)))),
+                       else f"H[{(i * n + j) * LANES} + lane]") for (i, j) in hess])),
     ]
 
 

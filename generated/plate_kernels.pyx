@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 3376bd77998d2aff607021b047f067181a005d5130b2b403e8d3a14cb082520d
+# inputs: sha256 5cd7dc479f6a0c41f4e315076c0b862b74a73b7a422a549850d464096bf99997
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -26,6 +26,19 @@ ORDERS = ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2), )
 NODE_MAP = ((0, 0, 0), (0, 0, 2), (0, 1, 0), (0, 1, 2), (0, 0, 1), (0, 0, 3), (0, 1, 1), (0, 1, 3), (1, 0, 0), (1, 0, 2), (1, 1, 0), (1, 1, 2), (1, 0, 1), (1, 0, 3), (1, 1, 1), (1, 1, 3), )
 MAX_GAUSS = 10
 N_PARAMS = 5   # P = (D11, D22, D12, D1122, h)
+cdef inline void _energy_density(const double* q, const double* P, double* W) noexcept nogil:
+    # W(q; P); 95 operations after CSE
+    cdef double t0 = ((1.0/2.0))*(q[0]*q[0]) + ((1.0/2.0))*(q[1]*q[1]) + ((1.0/2.0))*(q[2]*q[2]) + (-1.0/2.0)
+    cdef double t1 = ((1.0/2.0))*(q[3]*q[3]) + ((1.0/2.0))*(q[4]*q[4]) + ((1.0/2.0))*(q[5]*q[5]) + (-1.0/2.0)
+    cdef double t2 = q[0]*q[4] - q[1]*q[3]
+    cdef double t3 = q[1]*q[5] - q[2]*q[4]
+    cdef double t4 = -q[0]*q[5] + q[2]*q[3]
+    cdef double t5 = 1.0/((((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))))
+    cdef double t6 = q[6]*t3 + q[7]*t4 + q[8]*t2
+    cdef double t7 = ((1.0/2.0))*t5
+    cdef double t8 = q[12]*t3 + q[13]*t4 + q[14]*t2
+    W[0] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[10]*t4 + q[11]*t2 + q[9]*t3)*(q[10]*t4 + q[11]*t2 + q[9]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])*(((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])) + P[1]*(t1*t1))/(P[4]*P[4])
+
 cdef inline void _energy_density_lanes(const double* q, const double* P, double* W) noexcept nogil:
     # W(q; P) at 4 points, [slot][point]; 95 operations a point
     cdef double t0
@@ -50,18 +63,100 @@ cdef inline void _energy_density_lanes(const double* q, const double* P, double*
         t8 = q[48 + lane]*t3 + q[52 + lane]*t4 + q[56 + lane]*t2
         W[lane] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)*(q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])*(((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])) + P[1]*(t1*t1))/(P[4]*P[4])
 
-
-cdef inline void _energy_density(const double* q, const double* P, double* W) noexcept nogil:
-    # W(q; P); 95 operations after CSE: one point, as every lane of _energy_density_lanes
-    cdef int i, lane
-    cdef double qb[60]
-    cdef double Wb[4]
-    for i in range(15):
-        for lane in range(4):
-            qb[i * 4 + lane] = q[i]
-    _energy_density_lanes(qb, P, Wb)
-    for i in range(1):
-        W[i] = Wb[i * 4]
+cdef inline void _energy_gradient(const double* q, const double* P, double* g) noexcept nogil:
+    # ∂W/∂q (15); 431 operations after CSE
+    cdef double t0 = 2.0*q[0]
+    cdef double t1 = ((1.0/2.0))*(q[0]*q[0]) + ((1.0/2.0))*(q[1]*q[1]) + ((1.0/2.0))*(q[2]*q[2]) + (-1.0/2.0)
+    cdef double t2 = P[0]*t1
+    cdef double t3 = ((1.0/2.0))*(q[3]*q[3]) + ((1.0/2.0))*(q[4]*q[4]) + ((1.0/2.0))*(q[5]*q[5]) + (-1.0/2.0)
+    cdef double t4 = P[3]*t3
+    cdef double t5 = P[2]*(((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])
+    cdef double t6 = 2.0*q[3]
+    cdef double t7 = 6.0/(P[4]*P[4])
+    cdef double t8 = q[13]*q[5]
+    cdef double t9 = q[1]*q[5]
+    cdef double t10 = q[2]*q[4]
+    cdef double t11 = -t10 + t9
+    cdef double t12 = q[0]*q[5]
+    cdef double t13 = q[2]*q[3] - t12
+    cdef double t14 = q[0]*q[4]
+    cdef double t15 = q[1]*q[3]
+    cdef double t16 = t14 - t15
+    cdef double t17 = q[6]*t11 + q[7]*t13 + q[8]*t16
+    cdef double t18 = (t11*t11) + (t13*t13) + (t16*t16)
+    cdef double t19 = 1.0/((t18*t18*t18))
+    cdef double t20 = P[3]*t19
+    cdef double t21 = t17*t20
+    cdef double t22 = q[4]*q[8]
+    cdef double t23 = q[5]*q[7]
+    cdef double t24 = q[12]*t11 + q[13]*t13 + q[14]*t16
+    cdef double t25 = t20*t24
+    cdef double t26 = 1.0/((t18*t18*t18*t18))
+    cdef double t27 = 6.0*t16
+    cdef double t28 = t26*(-q[4]*t27 + 6.0*q[5]*t13)
+    cdef double t29 = q[10]*t13 + q[11]*t16 + q[9]*t11
+    cdef double t30 = P[2]*(t29*t29)
+    cdef double t31 = 2.0*q[5]
+    cdef double t32 = P[2]*t19*t29
+    cdef double t33 = ((1.0/2.0))*P[0]
+    cdef double t34 = (t17*t17)*t33
+    cdef double t35 = t17*t19*t33
+    cdef double t36 = ((1.0/2.0))*P[1]
+    cdef double t37 = (t24*t24)*t36
+    cdef double t38 = t19*t24*t36
+    cdef double t39 = P[3]*t17*t24
+    cdef double t40 = 2.0*q[1]
+    cdef double t41 = 2.0*q[4]
+    cdef double t42 = q[12]*q[5]
+    cdef double t43 = q[14]*q[3]
+    cdef double t44 = q[3]*q[8]
+    cdef double t45 = q[3]*t27 - 6.0*q[5]*t11
+    cdef double t46 = t26*t30
+    cdef double t47 = 2.0*q[11]
+    cdef double t48 = t26*t45
+    cdef double t49 = 2.0*q[2]
+    cdef double t50 = q[12]*q[4]
+    cdef double t51 = q[3]*q[7]
+    cdef double t52 = q[4]*q[6]
+    cdef double t53 = 6.0*t13
+    cdef double t54 = -q[3]*t53 + 6.0*q[4]*t11
+    cdef double t55 = 2.0*q[9]
+    cdef double t56 = 2.0*q[10]
+    cdef double t57 = t26*t54
+    cdef double t58 = P[3]*t1
+    cdef double t59 = P[1]*t3
+    cdef double t60 = q[1]*q[14]
+    cdef double t61 = q[1]*q[8]
+    cdef double t62 = q[1]*t27 - q[2]*t53
+    cdef double t63 = t26*t62
+    cdef double t64 = q[0]*q[14]
+    cdef double t65 = q[12]*q[2]
+    cdef double t66 = q[0]*q[8]
+    cdef double t67 = q[2]*q[6]
+    cdef double t68 = -q[0]*t27 + 6.0*q[2]*t11
+    cdef double t69 = t26*t68
+    cdef double t70 = q[0]*q[13]
+    cdef double t71 = q[0]*q[7]
+    cdef double t72 = q[0]*t53 - 6.0*q[1]*t11
+    cdef double t73 = t26*t72
+    cdef double t74 = -2.0*t10 + 2.0*t9
+    cdef double t75 = 2.0*q[2]*q[3] - 2.0*t12
+    cdef double t76 = 2.0*t14 - 2.0*t15
+    g[0] = t21*(q[14]*q[4] - t8) + t25*(t22 - t23) + t28*t30 + t28*t34 + t28*t37 + t28*t39 + t32*(-q[10]*t31 + 2.0*q[11]*q[4]) + t35*(2.0*t22 - 2.0*t23) + t38*(2.0*q[14]*q[4] - 2.0*t8) + t7*(t0*t2 + t0*t4 + t5*t6)
+    g[1] = t21*(t42 - t43) + t25*(q[5]*q[6] - t44) + t32*(-q[3]*t47 + 2.0*q[5]*q[9]) + t34*t48 + t35*(2.0*q[5]*q[6] - 2.0*t44) + t37*t48 + t38*(2.0*t42 - 2.0*t43) + t39*t48 + t45*t46 + t7*(t2*t40 + t4*t40 + t41*t5)
+    g[2] = t21*(q[13]*q[3] - t50) + t25*(t51 - t52) + t32*(q[3]*t56 - q[4]*t55) + t34*t57 + t35*(2.0*t51 - 2.0*t52) + t37*t57 + t38*(2.0*q[13]*q[3] - 2.0*t50) + t39*t57 + t46*t54 + t7*(t2*t49 + t31*t5 + t4*t49)
+    g[3] = t21*(q[13]*q[2] - t60) + t25*(q[2]*q[7] - t61) + t32*(-q[1]*t47 + 2.0*q[10]*q[2]) + t34*t63 + t35*(2.0*q[2]*q[7] - 2.0*t61) + t37*t63 + t38*(2.0*q[13]*q[2] - 2.0*t60) + t39*t63 + t46*t62 + t7*(t0*t5 + t58*t6 + t59*t6)
+    g[4] = t21*(t64 - t65) + t25*(t66 - t67) + t32*(q[0]*t47 - q[2]*t55) + t34*t69 + t35*(2.0*t66 - 2.0*t67) + t37*t69 + t38*(2.0*t64 - 2.0*t65) + t39*t69 + t46*t68 + t7*(t40*t5 + t41*t58 + t41*t59)
+    g[5] = t21*(q[1]*q[12] - t70) + t25*(q[1]*q[6] - t71) + t32*(-q[0]*t56 + 2.0*q[1]*q[9]) + t34*t73 + t35*(2.0*q[1]*q[6] - 2.0*t71) + t37*t73 + t38*(2.0*q[1]*q[12] - 2.0*t70) + t39*t73 + t46*t72 + t7*(t31*t58 + t31*t59 + t49*t5)
+    g[6] = t11*t25 + t35*t74
+    g[7] = t13*t25 + t35*t75
+    g[8] = t16*t25 + t35*t76
+    g[9] = t32*t74
+    g[10] = t32*t75
+    g[11] = t32*t76
+    g[12] = t11*t21 + t38*t74
+    g[13] = t13*t21 + t38*t75
+    g[14] = t16*t21 + t38*t76
 
 cdef inline void _energy_gradient_lanes(const double* q, const double* P, double* g) noexcept nogil:
     # ∂W/∂q (15) at 4 points, [slot][point]; 431 operations a point
@@ -237,18 +332,571 @@ cdef inline void _energy_gradient_lanes(const double* q, const double* P, double
         g[52 + lane] = t13*t21 + t38*t75
         g[56 + lane] = t16*t21 + t38*t76
 
-
-cdef inline void _energy_gradient(const double* q, const double* P, double* g) noexcept nogil:
-    # ∂W/∂q (15); 431 operations after CSE: one point, as every lane of _energy_gradient_lanes
-    cdef int i, lane
-    cdef double qb[60]
-    cdef double gb[60]
-    for i in range(15):
-        for lane in range(4):
-            qb[i * 4 + lane] = q[i]
-    _energy_gradient_lanes(qb, P, gb)
-    for i in range(15):
-        g[i] = gb[i * 4]
+cdef inline void _energy_hessian(const double* q, const double* P, double* g, double* H) noexcept nogil:
+    # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric); 2259 operations after CSE
+    cdef double t0 = (q[0]*q[0])
+    cdef double t1 = (q[1]*q[1])
+    cdef double t2 = (q[2]*q[2])
+    cdef double t3 = ((1.0/2.0))*t0 + ((1.0/2.0))*t1 + ((1.0/2.0))*t2 + (-1.0/2.0)
+    cdef double t4 = 2.0*P[0]
+    cdef double t5 = t3*t4
+    cdef double t6 = (q[3]*q[3])
+    cdef double t7 = (q[4]*q[4])
+    cdef double t8 = (q[5]*q[5])
+    cdef double t9 = ((1.0/2.0))*t6 + ((1.0/2.0))*t7 + ((1.0/2.0))*t8 + (-1.0/2.0)
+    cdef double t10 = 2.0*P[3]
+    cdef double t11 = t10*t9
+    cdef double t12 = P[2]*q[3]
+    cdef double t13 = q[0]*q[3]
+    cdef double t14 = q[1]*q[4]
+    cdef double t15 = q[2]*q[5]
+    cdef double t16 = t13 + t14 + t15
+    cdef double t17 = 6.0/(P[4]*P[4])
+    cdef double t18 = q[13]*q[5]
+    cdef double t19 = q[14]*q[4] - t18
+    cdef double t20 = q[1]*q[5]
+    cdef double t21 = q[2]*q[4]
+    cdef double t22 = t20 - t21
+    cdef double t23 = q[0]*q[5]
+    cdef double t24 = q[2]*q[3] - t23
+    cdef double t25 = q[0]*q[4]
+    cdef double t26 = q[1]*q[3]
+    cdef double t27 = t25 - t26
+    cdef double t28 = q[6]*t22 + q[7]*t24 + q[8]*t27
+    cdef double t29 = (t27*t27)
+    cdef double t30 = (t22*t22)
+    cdef double t31 = (t24*t24)
+    cdef double t32 = t29 + t30 + t31
+    cdef double t33 = 1.0/((t32*t32*t32))
+    cdef double t34 = P[3]*t33
+    cdef double t35 = t28*t34
+    cdef double t36 = q[4]*q[8]
+    cdef double t37 = q[5]*q[7]
+    cdef double t38 = t36 - t37
+    cdef double t39 = q[12]*t22 + q[13]*t24 + q[14]*t27
+    cdef double t40 = t34*t39
+    cdef double t41 = 1.0/((t32*t32*t32*t32))
+    cdef double t42 = 6.0*t27
+    cdef double t43 = -q[4]*t42 + 6.0*q[5]*t24
+    cdef double t44 = t41*t43
+    cdef double t45 = q[10]*t24 + q[11]*t27 + q[9]*t22
+    cdef double t46 = (t45*t45)
+    cdef double t47 = P[2]*t46
+    cdef double t48 = q[10]*q[5]
+    cdef double t49 = 2.0*q[11]*q[4] - 2.0*t48
+    cdef double t50 = P[2]*t33
+    cdef double t51 = t45*t50
+    cdef double t52 = ((1.0/2.0))*t44
+    cdef double t53 = P[0]*(t28*t28)
+    cdef double t54 = 2.0*t36 - 2.0*t37
+    cdef double t55 = P[0]*t33
+    cdef double t56 = t28*t55
+    cdef double t57 = ((1.0/2.0))*t56
+    cdef double t58 = P[1]*(t39*t39)
+    cdef double t59 = 2.0*q[14]*q[4] - 2.0*t18
+    cdef double t60 = P[1]*t33
+    cdef double t61 = t39*t60
+    cdef double t62 = ((1.0/2.0))*t61
+    cdef double t63 = t28*t44
+    cdef double t64 = P[3]*t39
+    cdef double t65 = P[2]*t16
+    cdef double t66 = q[12]*q[5]
+    cdef double t67 = q[14]*q[3]
+    cdef double t68 = t66 - t67
+    cdef double t69 = q[3]*q[8]
+    cdef double t70 = q[5]*q[6] - t69
+    cdef double t71 = 6.0*q[5]
+    cdef double t72 = q[3]*t42 - t22*t71
+    cdef double t73 = t41*t47
+    cdef double t74 = q[11]*q[3]
+    cdef double t75 = 2.0*q[5]*q[9] - 2.0*t74
+    cdef double t76 = t41*t72
+    cdef double t77 = ((1.0/2.0))*t53
+    cdef double t78 = 2.0*q[5]*q[6] - 2.0*t69
+    cdef double t79 = ((1.0/2.0))*t58
+    cdef double t80 = 2.0*t66 - 2.0*t67
+    cdef double t81 = t28*t64
+    cdef double t82 = q[12]*q[4]
+    cdef double t83 = q[13]*q[3] - t82
+    cdef double t84 = q[3]*q[7]
+    cdef double t85 = q[4]*q[6]
+    cdef double t86 = t84 - t85
+    cdef double t87 = 6.0*t24
+    cdef double t88 = -q[3]*t87 + 6.0*q[4]*t22
+    cdef double t89 = q[4]*q[9]
+    cdef double t90 = q[10]*q[3]
+    cdef double t91 = -2.0*t89 + 2.0*t90
+    cdef double t92 = t41*t88
+    cdef double t93 = 2.0*t84 - 2.0*t85
+    cdef double t94 = 2.0*q[13]*q[3] - 2.0*t82
+    cdef double t95 = t10*t3
+    cdef double t96 = 2.0*P[1]
+    cdef double t97 = t9*t96
+    cdef double t98 = q[1]*q[14]
+    cdef double t99 = q[13]*q[2] - t98
+    cdef double t100 = q[1]*q[8]
+    cdef double t101 = q[2]*q[7] - t100
+    cdef double t102 = q[1]*t42 - q[2]*t87
+    cdef double t103 = q[1]*q[11]
+    cdef double t104 = 2.0*q[10]*q[2] - 2.0*t103
+    cdef double t105 = t102*t41
+    cdef double t106 = 2.0*q[2]*q[7] - 2.0*t100
+    cdef double t107 = 2.0*q[13]*q[2] - 2.0*t98
+    cdef double t108 = q[0]*q[14]
+    cdef double t109 = q[12]*q[2]
+    cdef double t110 = t108 - t109
+    cdef double t111 = q[0]*q[8]
+    cdef double t112 = q[2]*q[6]
+    cdef double t113 = t111 - t112
+    cdef double t114 = -q[0]*t42 + 6.0*q[2]*t22
+    cdef double t115 = q[2]*q[9]
+    cdef double t116 = q[0]*q[11]
+    cdef double t117 = -2.0*t115 + 2.0*t116
+    cdef double t118 = t114*t41
+    cdef double t119 = 2.0*t111 - 2.0*t112
+    cdef double t120 = 2.0*t108 - 2.0*t109
+    cdef double t121 = q[0]*q[13]
+    cdef double t122 = q[1]*q[12] - t121
+    cdef double t123 = q[0]*q[7]
+    cdef double t124 = q[1]*q[6] - t123
+    cdef double t125 = q[0]*t87 - 6.0*q[1]*t22
+    cdef double t126 = q[0]*q[10]
+    cdef double t127 = 2.0*q[1]*q[9] - 2.0*t126
+    cdef double t128 = t125*t41
+    cdef double t129 = 2.0*q[1]*q[6] - 2.0*t123
+    cdef double t130 = 2.0*q[1]*q[12] - 2.0*t121
+    cdef double t131 = 2.0*t21
+    cdef double t132 = 2.0*t20
+    cdef double t133 = -t131 + t132
+    cdef double t134 = 2.0*t23
+    cdef double t135 = 2.0*q[2]*q[3] - t134
+    cdef double t136 = 2.0*t26
+    cdef double t137 = 2.0*t25
+    cdef double t138 = -t136 + t137
+    cdef double t139 = t11 + t5
+    cdef double t140 = 6.0*t7
+    cdef double t141 = 6.0*t8
+    cdef double t142 = -t140 - t141
+    cdef double t143 = t49*t50
+    cdef double t144 = t142*t41
+    cdef double t145 = ((1.0/2.0))*t55
+    cdef double t146 = t145*t54
+    cdef double t147 = ((1.0/2.0))*t60
+    cdef double t148 = t147*t59
+    cdef double t149 = t10*t33
+    cdef double t150 = P[0]*t54
+    cdef double t151 = 8.0*t27
+    cdef double t152 = -q[4]*t151 + 8.0*q[5]*t24
+    cdef double t153 = 1.0/((t32*t32*t32*t32*t32))
+    cdef double t154 = t153*t47
+    cdef double t155 = t154*t43
+    cdef double t156 = P[1]*t39
+    cdef double t157 = t156*t59
+    cdef double t158 = t153*t43
+    cdef double t159 = t152*t158
+    cdef double t160 = t10*t39
+    cdef double t161 = P[2]*t45
+    cdef double t162 = t161*t44
+    cdef double t163 = q[4]*t12
+    cdef double t164 = q[0]*t4
+    cdef double t165 = t34*t38
+    cdef double t166 = t19*t34
+    cdef double t167 = q[5]*q[9] - t74
+    cdef double t168 = P[3]*t63
+    cdef double t169 = t28*t76
+    cdef double t170 = P[3]*t19
+    cdef double t171 = t38*t64
+    cdef double t172 = t44*t64
+    cdef double t173 = q[3]*t151 - 8.0*q[5]*t22
+    cdef double t174 = t161*t49
+    cdef double t175 = t158*t173
+    cdef double t176 = P[0]*t78
+    cdef double t177 = t28*t52
+    cdef double t178 = ((1.0/2.0))*t150
+    cdef double t179 = t156*t80
+    cdef double t180 = ((1.0/2.0))*t157
+    cdef double t181 = 3.0*t41
+    cdef double t182 = q[3]*t181
+    cdef double t183 = q[4]*t182
+    cdef double t184 = t41*t46
+    cdef double t185 = 6.0*t184
+    cdef double t186 = t41*t81
+    cdef double t187 = q[3]*t186
+    cdef double t188 = -t89 + t90
+    cdef double t189 = t170*t28
+    cdef double t190 = 8.0*t24
+    cdef double t191 = -q[3]*t190 + 8.0*q[4]*t22
+    cdef double t192 = t158*t191
+    cdef double t193 = t28*t92
+    cdef double t194 = P[0]*t93
+    cdef double t195 = t156*t94
+    cdef double t196 = q[5]*t182
+    cdef double t197 = 6.0*t14
+    cdef double t198 = 6.0*t15
+    cdef double t199 = t197 + t198
+    cdef double t200 = q[10]*q[2] - t103
+    cdef double t201 = t199*t41
+    cdef double t202 = q[1]*t151 - q[2]*t190
+    cdef double t203 = t158*t202
+    cdef double t204 = t105*t28
+    cdef double t205 = P[0]*t106
+    cdef double t206 = t107*t156
+    cdef double t207 = q[14]*t35
+    cdef double t208 = q[14]*t61
+    cdef double t209 = q[8]*t56
+    cdef double t210 = q[8]*t40
+    cdef double t211 = 6.0*q[1]*q[3] - 12.0*t25
+    cdef double t212 = -t115 + t116
+    cdef double t213 = t211*t41
+    cdef double t214 = 2.0*t51
+    cdef double t215 = q[11]*t214
+    cdef double t216 = -q[0]*t151 + 8.0*q[2]*t22
+    cdef double t217 = t158*t216
+    cdef double t218 = t118*t28
+    cdef double t219 = P[0]*t119
+    cdef double t220 = t120*t156
+    cdef double t221 = q[2]*q[3]
+    cdef double t222 = 6.0*q[2]*q[3] - 12.0*t23
+    cdef double t223 = q[1]*q[9] - t126
+    cdef double t224 = t222*t41
+    cdef double t225 = q[13]*t35
+    cdef double t226 = q[13]*t61
+    cdef double t227 = q[7]*t56
+    cdef double t228 = q[7]*t40
+    cdef double t229 = q[10]*t214
+    cdef double t230 = q[0]*t190 - 8.0*q[1]*t22
+    cdef double t231 = t158*t230
+    cdef double t232 = t128*t28
+    cdef double t233 = P[0]*t129
+    cdef double t234 = t130*t156
+    cdef double t235 = P[0]*t177
+    cdef double t236 = q[5]*t56
+    cdef double t237 = q[5]*t40
+    cdef double t238 = q[4]*t56
+    cdef double t239 = q[4]*t40
+    cdef double t240 = q[5]*t214
+    cdef double t241 = q[4]*t214
+    cdef double t242 = t156*t52
+    cdef double t243 = q[5]*t35
+    cdef double t244 = q[5]*t61
+    cdef double t245 = q[4]*t35
+    cdef double t246 = q[4]*t61
+    cdef double t247 = 6.0*t6
+    cdef double t248 = -t141 - t247
+    cdef double t249 = t50*t75
+    cdef double t250 = t248*t41
+    cdef double t251 = t145*t78
+    cdef double t252 = t147*t80
+    cdef double t253 = t154*t72
+    cdef double t254 = t153*t72
+    cdef double t255 = t173*t254
+    cdef double t256 = t161*t75
+    cdef double t257 = q[4]*q[5]
+    cdef double t258 = q[1]*q[2]
+    cdef double t259 = t34*t68
+    cdef double t260 = t34*t70
+    cdef double t261 = P[3]*t68
+    cdef double t262 = P[3]*t169
+    cdef double t263 = t64*t76
+    cdef double t264 = t64*t70
+    cdef double t265 = t161*t76
+    cdef double t266 = t191*t254
+    cdef double t267 = ((1.0/2.0))*t176
+    cdef double t268 = ((1.0/2.0))*t169
+    cdef double t269 = ((1.0/2.0))*t179
+    cdef double t270 = ((1.0/2.0))*t76
+    cdef double t271 = t181*t257
+    cdef double t272 = q[4]*t71
+    cdef double t273 = 6.0*t25 - 12.0*t26
+    cdef double t274 = t273*t41
+    cdef double t275 = t261*t28
+    cdef double t276 = t202*t254
+    cdef double t277 = 6.0*t13
+    cdef double t278 = t198 + t277
+    cdef double t279 = t278*t41
+    cdef double t280 = t216*t254
+    cdef double t281 = q[12]*t35
+    cdef double t282 = q[12]*t61
+    cdef double t283 = q[6]*t56
+    cdef double t284 = q[6]*t40
+    cdef double t285 = 6.0*q[2]*q[4] - 12.0*t20
+    cdef double t286 = t285*t41
+    cdef double t287 = q[9]*t214
+    cdef double t288 = t230*t254
+    cdef double t289 = P[0]*t268
+    cdef double t290 = q[3]*t56
+    cdef double t291 = q[3]*t40
+    cdef double t292 = 2.0*t33*t45
+    cdef double t293 = t12*t292
+    cdef double t294 = t156*t270
+    cdef double t295 = q[3]*t35
+    cdef double t296 = q[3]*t61
+    cdef double t297 = -t140 - t247
+    cdef double t298 = t50*t91
+    cdef double t299 = t297*t41
+    cdef double t300 = t145*t93
+    cdef double t301 = t147*t94
+    cdef double t302 = t154*t88
+    cdef double t303 = t153*t88
+    cdef double t304 = t191*t303
+    cdef double t305 = t161*t91
+    cdef double t306 = t34*t86
+    cdef double t307 = t34*t83
+    cdef double t308 = -12.0*t221 + 6.0*t23
+    cdef double t309 = t308*t41
+    cdef double t310 = P[3]*t193
+    cdef double t311 = P[3]*t83
+    cdef double t312 = t64*t92
+    cdef double t313 = t64*t86
+    cdef double t314 = t161*t92
+    cdef double t315 = t202*t303
+    cdef double t316 = ((1.0/2.0))*t194
+    cdef double t317 = ((1.0/2.0))*t193
+    cdef double t318 = ((1.0/2.0))*t195
+    cdef double t319 = ((1.0/2.0))*t92
+    cdef double t320 = 6.0*t20 - 12.0*t21
+    cdef double t321 = t320*t41
+    cdef double t322 = t28*t311
+    cdef double t323 = t216*t303
+    cdef double t324 = t197 + t277
+    cdef double t325 = t324*t41
+    cdef double t326 = t230*t303
+    cdef double t327 = P[0]*t317
+    cdef double t328 = t156*t319
+    cdef double t329 = t95 + t97
+    cdef double t330 = 6.0*t1
+    cdef double t331 = 6.0*t2
+    cdef double t332 = -t330 - t331
+    cdef double t333 = t104*t50
+    cdef double t334 = t332*t41
+    cdef double t335 = t106*t145
+    cdef double t336 = t107*t147
+    cdef double t337 = t102*t154
+    cdef double t338 = t102*t153
+    cdef double t339 = t202*t338
+    cdef double t340 = t104*t161
+    cdef double t341 = P[2]*q[0]
+    cdef double t342 = q[1]*t341
+    cdef double t343 = q[3]*t96
+    cdef double t344 = t101*t34
+    cdef double t345 = t34*t99
+    cdef double t346 = P[3]*t204
+    cdef double t347 = t105*t64
+    cdef double t348 = P[3]*t99
+    cdef double t349 = t101*t64
+    cdef double t350 = t105*t161
+    cdef double t351 = t216*t338
+    cdef double t352 = ((1.0/2.0))*t205
+    cdef double t353 = ((1.0/2.0))*t204
+    cdef double t354 = ((1.0/2.0))*t206
+    cdef double t355 = ((1.0/2.0))*t105
+    cdef double t356 = q[0]*t181
+    cdef double t357 = q[1]*t356
+    cdef double t358 = 6.0*t186
+    cdef double t359 = q[0]*t358
+    cdef double t360 = q[2]*t341
+    cdef double t361 = t230*t338
+    cdef double t362 = q[2]*t356
+    cdef double t363 = P[0]*t353
+    cdef double t364 = q[2]*t56
+    cdef double t365 = q[2]*t40
+    cdef double t366 = q[1]*t56
+    cdef double t367 = q[1]*t40
+    cdef double t368 = q[2]*t214
+    cdef double t369 = q[1]*t214
+    cdef double t370 = t156*t355
+    cdef double t371 = q[2]*t35
+    cdef double t372 = q[2]*t61
+    cdef double t373 = q[1]*t35
+    cdef double t374 = q[1]*t61
+    cdef double t375 = 6.0*t0
+    cdef double t376 = -t331 - t375
+    cdef double t377 = t117*t50
+    cdef double t378 = t376*t41
+    cdef double t379 = t119*t145
+    cdef double t380 = t120*t147
+    cdef double t381 = t114*t154
+    cdef double t382 = t114*t153
+    cdef double t383 = t216*t382
+    cdef double t384 = t118*t161
+    cdef double t385 = P[2]*t258
+    cdef double t386 = t110*t34
+    cdef double t387 = t113*t34
+    cdef double t388 = P[3]*t232
+    cdef double t389 = t128*t64
+    cdef double t390 = P[3]*t218
+    cdef double t391 = t118*t64
+    cdef double t392 = t128*t161
+    cdef double t393 = t230*t382
+    cdef double t394 = ((1.0/2.0))*t218
+    cdef double t395 = ((1.0/2.0))*t232
+    cdef double t396 = ((1.0/2.0))*t118
+    cdef double t397 = ((1.0/2.0))*t128
+    cdef double t398 = t181*t258
+    cdef double t399 = P[0]*t394
+    cdef double t400 = q[0]*t56
+    cdef double t401 = q[0]*t40
+    cdef double t402 = t292*t341
+    cdef double t403 = t156*t396
+    cdef double t404 = q[0]*t35
+    cdef double t405 = q[0]*t61
+    cdef double t406 = -t330 - t375
+    cdef double t407 = t127*t50
+    cdef double t408 = t406*t41
+    cdef double t409 = t129*t145
+    cdef double t410 = t130*t147
+    cdef double t411 = t125*t230
+    cdef double t412 = t153*t411
+    cdef double t413 = t122*t34
+    cdef double t414 = P[0]*t395
+    cdef double t415 = t124*t34
+    cdef double t416 = t156*t397
+    cdef double t417 = t133*t145
+    cdef double t418 = t22*t34
+    cdef double t419 = t24*t418
+    cdef double t420 = t27*t418
+    cdef double t421 = t135*t145
+    cdef double t422 = t24*t27*t34
+    cdef double t423 = t138*t27
+    cdef double t424 = t133*t50
+    cdef double t425 = t135*t50
+    cdef double t426 = t133*t147
+    cdef double t427 = t135*t147
+    g[0] = t17*(q[0]*t11 + q[0]*t5 + t12*t16) + t19*t35 + t38*t40 + t44*t47 + t49*t51 + t52*t53 + t52*t58 + t54*t57 + t59*t62 + t63*t64
+    g[1] = t17*(q[1]*t11 + q[1]*t5 + q[4]*t65) + t35*t68 + t40*t70 + t51*t75 + t57*t78 + t62*t80 + t72*t73 + t76*t77 + t76*t79 + t76*t81
+    g[2] = t17*(q[2]*t11 + q[2]*t5 + q[5]*t65) + t35*t83 + t40*t86 + t51*t91 + t57*t93 + t62*t94 + t73*t88 + t77*t92 + t79*t92 + t81*t92
+    g[3] = t101*t40 + t102*t73 + t104*t51 + t105*t77 + t105*t79 + t105*t81 + t106*t57 + t107*t62 + t17*(q[0]*t65 + q[3]*t95 + q[3]*t97) + t35*t99
+    g[4] = t110*t35 + t113*t40 + t114*t73 + t117*t51 + t118*t77 + t118*t79 + t118*t81 + t119*t57 + t120*t62 + t17*(q[1]*t65 + q[4]*t95 + q[4]*t97)
+    g[5] = t122*t35 + t124*t40 + t125*t73 + t127*t51 + t128*t77 + t128*t79 + t128*t81 + t129*t57 + t130*t62 + t17*(q[2]*t65 + q[5]*t95 + q[5]*t97)
+    g[6] = t133*t57 + t22*t40
+    g[7] = t135*t57 + t24*t40
+    g[8] = t138*t57 + t27*t40
+    g[9] = t133*t51
+    g[10] = t135*t51
+    g[11] = t138*t51
+    g[12] = t133*t62 + t22*t35
+    g[13] = t135*t62 + t24*t35
+    g[14] = t138*t62 + t27*t35
+    H[0] = t10*t19*t63 + t142*t73 + t143*(q[11]*q[4] - t48) + t144*t77 + t144*t79 + t144*t81 + t146*t38 + t148*t19 + t149*t19*t38 + t150*t63 + t152*t155 + t157*t44 + t159*t77 + t159*t79 + t159*t81 + t160*t38*t44 + 2.0*t162*t49 + t17*(P[2]*t6 + t0*t4 + t139)
+    H[1] = H[15] = 6.0*q[4]*t187 + t143*t167 + t146*t70 + t148*t68 + t155*t173 + t162*t75 + t163*t185 + t165*t68 + t166*t70 + t168*t68 + t169*t170 + t169*t178 + t17*(q[1]*t164 + t163) + t171*t76 + t172*t70 + t174*t76 + t175*t77 + t175*t79 + t175*t81 + t176*t177 + t179*t52 + t180*t76 + t183*t53 + t183*t58
+    H[2] = H[30] = t12*t184*t71 + t143*t188 + t146*t86 + t148*t83 + t155*t191 + t162*t91 + t165*t83 + t166*t86 + t168*t83 + t17*(q[2]*t164 + q[5]*t12) + t171*t92 + t172*t86 + t174*t92 + t177*t194 + t178*t193 + t180*t92 + t187*t71 + t189*t92 + t192*t77 + t192*t79 + t192*t81 + t195*t52 + t196*t53 + t196*t58
+    H[3] = H[45] = t101*t146 + t101*t166 + t101*t172 + t104*t162 + t105*t171 + t105*t174 + t105*t180 + t105*t189 + t143*t200 + t148*t99 + t155*t202 + t165*t99 + t168*t99 + t17*(P[2]*t13 + t10*t13 + t65) + t177*t205 + t178*t204 + t199*t73 + t201*t77 + t201*t79 + t201*t81 + t203*t77 + t203*t79 + t203*t81 + t206*t52
+    H[4] = H[60] = t110*t148 + t110*t165 + t110*t168 + t113*t146 + t113*t166 + t113*t172 + t117*t162 + t118*t171 + t118*t174 + t118*t180 + t118*t189 + t143*t212 + t155*t216 + t17*(P[3]*t137 + P[2]*t26) + t177*t219 + t178*t218 + t207 + t208 + t209 + t210 + t211*t73 + t213*t77 + t213*t79 + t213*t81 + t215 + t217*t77 + t217*t79 + t217*t81 + t220*t52
+    H[5] = H[75] = t122*t148 + t122*t165 + t122*t168 + t124*t146 + t124*t166 + t124*t172 + t127*t162 + t128*t171 + t128*t174 + t128*t180 + t128*t189 + t143*t223 + t155*t230 + t17*(P[3]*t134 + P[2]*t221) + t177*t233 + t178*t232 + t222*t73 + t224*t77 + t224*t79 + t224*t81 - t225 - t226 - t227 - t228 - t229 + t231*t77 + t231*t79 + t231*t81 + t234*t52
+    H[6] = H[90] = t133*t235 + t146*t22 + t166*t22 + t172*t22
+    H[7] = H[105] = t135*t235 + t146*t24 + t166*t24 + t172*t24 - t236 - t237
+    H[8] = H[120] = t138*t235 + t146*t27 + t166*t27 + t172*t27 + t238 + t239
+    H[9] = H[135] = t133*t162 + t143*t22
+    H[10] = H[150] = t135*t162 + t143*t24 - t240
+    H[11] = H[165] = t138*t162 + t143*t27 + t241
+    H[12] = H[180] = t133*t242 + t148*t22 + t165*t22 + t168*t22
+    H[13] = H[195] = t135*t242 + t148*t24 + t165*t24 + t168*t24 - t243 - t244
+    H[14] = H[210] = t138*t242 + t148*t27 + t165*t27 + t168*t27 + t245 + t246
+    H[16] = t10*t169*t68 + t149*t68*t70 + t160*t70*t76 + t167*t249 + t169*t176 + t17*(P[2]*t7 + t1*t4 + t139) + t173*t253 + t179*t76 + t248*t73 + t250*t77 + t250*t79 + t250*t81 + t251*t70 + t252*t68 + t255*t77 + t255*t79 + t255*t81 + 2.0*t256*t76
+    H[17] = H[31] = t17*(P[2]*t257 + t258*t4) + t186*t272 + t188*t249 + t191*t253 + t193*t261 + t193*t267 + t194*t268 + t195*t270 + t251*t86 + t252*t83 + t256*t92 + t259*t86 + t260*t83 + t262*t83 + t263*t86 + t264*t92 + t265*t91 + t266*t77 + t266*t79 + t266*t81 + t269*t92 + t271*t53 + t271*t58 + t272*t73
+    H[18] = H[46] = t101*t251 + t101*t259 + t101*t263 + t104*t265 + t105*t256 + t105*t264 + t105*t269 + t105*t275 + t17*(P[3]*t136 + P[2]*t25) + t200*t249 + t202*t253 + t204*t267 + t205*t268 + t206*t270 - t207 - t208 - t209 - t210 - t215 + t252*t99 + t260*t99 + t262*t99 + t273*t73 + t274*t77 + t274*t79 + t274*t81 + t276*t77 + t276*t79 + t276*t81
+    H[19] = H[61] = t110*t252 + t110*t260 + t110*t262 + t113*t251 + t113*t259 + t113*t263 + t117*t265 + t118*t256 + t118*t264 + t118*t269 + t118*t275 + t17*(P[2]*t14 + t10*t14 + t65) + t212*t249 + t216*t253 + t218*t267 + t219*t268 + t220*t270 + t278*t73 + t279*t77 + t279*t79 + t279*t81 + t280*t77 + t280*t79 + t280*t81
+    H[20] = H[76] = t122*t252 + t122*t260 + t122*t262 + t124*t251 + t124*t259 + t124*t263 + t127*t265 + t128*t256 + t128*t264 + t128*t269 + t128*t275 + t17*(P[3]*t132 + P[2]*t21) + t223*t249 + t230*t253 + t232*t267 + t233*t268 + t234*t270 + t281 + t282 + t283 + t284 + t285*t73 + t286*t77 + t286*t79 + t286*t81 + t287 + t288*t77 + t288*t79 + t288*t81
+    H[21] = H[91] = t133*t289 + t22*t251 + t22*t259 + t22*t263 + t236 + t237
+    H[22] = H[106] = t135*t289 + t24*t251 + t24*t259 + t24*t263
+    H[23] = H[121] = t138*t289 + t251*t27 + t259*t27 + t263*t27 - t290 - t291
+    H[24] = H[136] = t133*t265 + t22*t249 + t240
+    H[25] = H[151] = t135*t265 + t24*t249
+    H[26] = H[166] = t138*t265 + t249*t27 - t293
+    H[27] = H[181] = t133*t294 + t22*t252 + t22*t260 + t22*t262 + t243 + t244
+    H[28] = H[196] = t135*t294 + t24*t252 + t24*t260 + t24*t262
+    H[29] = H[211] = t138*t294 + t252*t27 + t260*t27 + t262*t27 - t295 - t296
+    H[32] = t10*t193*t83 + t149*t83*t86 + t160*t86*t92 + t17*(P[2]*t8 + t139 + t2*t4) + t188*t298 + t191*t302 + t193*t194 + t195*t92 + t297*t73 + t299*t77 + t299*t79 + t299*t81 + t300*t86 + t301*t83 + t304*t77 + t304*t79 + t304*t81 + 2.0*t305*t92
+    H[33] = H[47] = t101*t300 + t101*t307 + t101*t312 + t104*t314 + t105*t305 + t105*t313 + t105*t318 + t17*(2.0*P[3]*t221 + P[2]*t23) + t200*t298 + t202*t302 + t204*t311 + t204*t316 + t205*t317 + t206*t319 + t225 + t226 + t227 + t228 + t229 + t301*t99 + t306*t99 + t308*t73 + t309*t77 + t309*t79 + t309*t81 + t310*t99 + t315*t77 + t315*t79 + t315*t81
+    H[34] = H[62] = t110*t301 + t110*t306 + t110*t310 + t113*t300 + t113*t307 + t113*t312 + t117*t314 + t118*t305 + t118*t313 + t118*t318 + t118*t322 + t17*(P[3]*t131 + P[2]*t20) + t212*t298 + t216*t302 + t218*t316 + t219*t317 + t220*t319 - t281 - t282 - t283 - t284 - t287 + t320*t73 + t321*t77 + t321*t79 + t321*t81 + t323*t77 + t323*t79 + t323*t81
+    H[35] = H[77] = t122*t301 + t122*t306 + t122*t310 + t124*t300 + t124*t307 + t124*t312 + t127*t314 + t128*t305 + t128*t313 + t128*t318 + t128*t322 + t17*(P[2]*t15 + t10*t15 + t65) + t223*t298 + t230*t302 + t232*t316 + t233*t317 + t234*t319 + t324*t73 + t325*t77 + t325*t79 + t325*t81 + t326*t77 + t326*t79 + t326*t81
+    H[36] = H[92] = t133*t327 + t22*t300 + t22*t307 + t22*t312 - t238 - t239
+    H[37] = H[107] = t135*t327 + t24*t300 + t24*t307 + t24*t312 + t290 + t291
+    H[38] = H[122] = t138*t327 + t27*t300 + t27*t307 + t27*t312
+    H[39] = H[137] = t133*t314 + t22*t298 - t241
+    H[40] = H[152] = t135*t314 + t24*t298 + t293
+    H[41] = H[167] = t138*t314 + t27*t298
+    H[42] = H[182] = t133*t328 + t22*t301 + t22*t306 + t22*t310 - t245 - t246
+    H[43] = H[197] = t135*t328 + t24*t301 + t24*t306 + t24*t310 + t295 + t296
+    H[44] = H[212] = t138*t328 + t27*t301 + t27*t306 + t27*t310
+    H[48] = t10*t204*t99 + t101*t105*t160 + t101*t149*t99 + t101*t335 + t105*t206 + 2.0*t105*t340 + t17*(P[2]*t0 + t329 + t6*t96) + t200*t333 + t202*t337 + t204*t205 + t332*t73 + t334*t77 + t334*t79 + t334*t81 + t336*t99 + t339*t77 + t339*t79 + t339*t81
+    H[49] = H[63] = q[1]*t359 + t110*t336 + t110*t344 + t110*t346 + t113*t335 + t113*t345 + t113*t347 + t117*t350 + t118*t340 + t118*t349 + t118*t354 + t17*(q[4]*t343 + t342) + t185*t342 + t212*t333 + t216*t337 + t218*t348 + t218*t352 + t219*t353 + t220*t355 + t351*t77 + t351*t79 + t351*t81 + t357*t53 + t357*t58
+    H[50] = H[78] = q[2]*t359 + t122*t336 + t122*t344 + t122*t346 + t124*t335 + t124*t345 + t124*t347 + t127*t350 + t128*t340 + t128*t349 + t128*t354 + t17*(q[5]*t343 + t360) + t185*t360 + t223*t333 + t230*t337 + t232*t348 + t232*t352 + t233*t353 + t234*t355 + t361*t77 + t361*t79 + t361*t81 + t362*t53 + t362*t58
+    H[51] = H[93] = t133*t363 + t22*t335 + t22*t345 + t22*t347
+    H[52] = H[108] = t135*t363 + t24*t335 + t24*t345 + t24*t347 + t364 + t365
+    H[53] = H[123] = t138*t363 + t27*t335 + t27*t345 + t27*t347 - t366 - t367
+    H[54] = H[138] = t133*t350 + t22*t333
+    H[55] = H[153] = t135*t350 + t24*t333 + t368
+    H[56] = H[168] = t138*t350 + t27*t333 - t369
+    H[57] = H[183] = t133*t370 + t22*t336 + t22*t344 + t22*t346
+    H[58] = H[198] = t135*t370 + t24*t336 + t24*t344 + t24*t346 + t371 + t372
+    H[59] = H[213] = t138*t370 + t27*t336 + t27*t344 + t27*t346 - t373 - t374
+    H[64] = t10*t110*t218 + t110*t113*t149 + t110*t380 + t113*t118*t160 + t113*t379 + 2.0*t117*t384 + t118*t220 + t17*(P[2]*t1 + t329 + t7*t96) + t212*t377 + t216*t381 + t218*t219 + t376*t73 + t378*t77 + t378*t79 + t378*t81 + t383*t77 + t383*t79 + t383*t81
+    H[65] = H[79] = t110*t388 + t113*t389 + t117*t392 + t122*t380 + t122*t387 + t122*t390 + t124*t379 + t124*t386 + t124*t391 + t127*t384 + t17*(t257*t96 + t385) + t185*t385 + t219*t395 + t220*t397 + t223*t377 + t230*t381 + t233*t394 + t234*t396 + t258*t358 + t393*t77 + t393*t79 + t393*t81 + t398*t53 + t398*t58
+    H[66] = H[94] = t133*t399 + t22*t379 + t22*t386 + t22*t391 - t364 - t365
+    H[67] = H[109] = t135*t399 + t24*t379 + t24*t386 + t24*t391
+    H[68] = H[124] = t138*t399 + t27*t379 + t27*t386 + t27*t391 + t400 + t401
+    H[69] = H[139] = t133*t384 + t22*t377 - t368
+    H[70] = H[154] = t135*t384 + t24*t377
+    H[71] = H[169] = t138*t384 + t27*t377 + t402
+    H[72] = H[184] = t133*t403 + t22*t380 + t22*t387 + t22*t390 - t371 - t372
+    H[73] = H[199] = t135*t403 + t24*t380 + t24*t387 + t24*t390
+    H[74] = H[214] = t138*t403 + t27*t380 + t27*t387 + t27*t390 + t404 + t405
+    H[80] = t10*t122*t232 + t122*t124*t149 + t122*t410 + t124*t128*t160 + t124*t409 + 2.0*t127*t392 + t128*t234 + t154*t411 + t17*(P[2]*t2 + t329 + t8*t96) + t223*t407 + t232*t233 + t406*t73 + t408*t77 + t408*t79 + t408*t81 + t412*t77 + t412*t79 + t412*t81
+    H[81] = H[95] = t133*t414 + t22*t389 + t22*t409 + t22*t413 + t366 + t367
+    H[82] = H[110] = t135*t414 + t24*t389 + t24*t409 + t24*t413 - t400 - t401
+    H[83] = H[125] = t138*t414 + t27*t389 + t27*t409 + t27*t413
+    H[84] = H[140] = t133*t392 + t22*t407 + t369
+    H[85] = H[155] = t135*t392 + t24*t407 - t402
+    H[86] = H[170] = t138*t392 + t27*t407
+    H[87] = H[185] = t133*t416 + t22*t388 + t22*t410 + t22*t415 + t373 + t374
+    H[88] = H[200] = t135*t416 + t24*t388 + t24*t410 + t24*t415 - t404 - t405
+    H[89] = H[215] = t138*t416 + t27*t388 + t27*t410 + t27*t415
+    H[96] = t22*t417
+    H[97] = H[111] = t24*t417
+    H[98] = H[126] = t27*t417
+    H[99] = H[141] = 0.0
+    H[100] = H[156] = 0.0
+    H[101] = H[171] = 0.0
+    H[102] = H[186] = t30*t34
+    H[103] = H[201] = t419
+    H[104] = H[216] = t420
+    H[112] = t24*t421
+    H[113] = H[127] = t27*t421
+    H[114] = H[142] = 0.0
+    H[115] = H[157] = 0.0
+    H[116] = H[172] = 0.0
+    H[117] = H[187] = t419
+    H[118] = H[202] = t31*t34
+    H[119] = H[217] = t422
+    H[128] = t145*t423
+    H[129] = H[143] = 0.0
+    H[130] = H[158] = 0.0
+    H[131] = H[173] = 0.0
+    H[132] = H[188] = t420
+    H[133] = H[203] = t422
+    H[134] = H[218] = t29*t34
+    H[144] = t22*t424
+    H[145] = H[159] = t24*t424
+    H[146] = H[174] = t27*t424
+    H[147] = H[189] = 0.0
+    H[148] = H[204] = 0.0
+    H[149] = H[219] = 0.0
+    H[160] = t24*t425
+    H[161] = H[175] = t27*t425
+    H[162] = H[190] = 0.0
+    H[163] = H[205] = 0.0
+    H[164] = H[220] = 0.0
+    H[176] = t423*t50
+    H[177] = H[191] = 0.0
+    H[178] = H[206] = 0.0
+    H[179] = H[221] = 0.0
+    H[192] = t22*t426
+    H[193] = H[207] = t24*t426
+    H[194] = H[222] = t27*t426
+    H[208] = t24*t427
+    H[209] = H[223] = t27*t427
+    H[224] = t147*t423
 
 cdef inline void _energy_hessian_lanes(const double* q, const double* P, double* g, double* H) noexcept nogil:
     # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric) at 4 points, [slot][point]; 2259 operations a point
@@ -1245,22 +1893,6 @@ cdef inline void _energy_hessian_lanes(const double* q, const double* P, double*
         H[832 + lane] = t24*t427
         H[836 + lane] = H[892 + lane] = t27*t427
         H[896 + lane] = t147*t423
-
-
-cdef inline void _energy_hessian(const double* q, const double* P, double* g, double* H) noexcept nogil:
-    # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric); 2259 operations after CSE: one point, as every lane of _energy_hessian_lanes
-    cdef int i, lane
-    cdef double qb[60]
-    cdef double gb[60]
-    cdef double Hb[900]
-    for i in range(15):
-        for lane in range(4):
-            qb[i * 4 + lane] = q[i]
-    _energy_hessian_lanes(qb, P, gb, Hb)
-    for i in range(15):
-        g[i] = gb[i * 4]
-    for i in range(225):
-        H[i] = Hb[i * 4]
 
 cdef inline void _strain_curvature(const double* q, double* out) noexcept nogil:
     # (ε11, ε22, ε12, κ11, κ22, κ12); 64 operations after CSE
