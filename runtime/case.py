@@ -131,6 +131,10 @@ class Damping:
     beta2: float = 0.0
 
 
+DEFAULT_TOL = 1e-8         # [solver] tol
+NEWTON_SHARE = 0.1         # of tol_time: the Newton tolerance under error control
+
+
 @dataclass(frozen=True)
 class Solver:
     method: str = "generalized-alpha"
@@ -139,11 +143,20 @@ class Solver:
     rho_inf: float = 0.8
     load_steps: int = 10
     newton: str = "modified"  # reuse the Newton matrix while it contracts ('full': fresh every iteration)
-    tol: float = 1e-8      # relative residual
+    tol: float = 1e-8      # relative residual (DEFAULT_TOL)
     max_iter: int = 30
     gauss: int = 5
     tol_time: float = 0.0  # local error per step / plate size under error control; 0: fixed dt
     dt_max: float = 0.0    # the largest step error control may take; 0: t_end / 20
+
+    @property
+    def step_tol(self):
+        """The dynamic steps' Newton tolerance. Under error control a tol left at its default
+        is NEWTON_SHARE·tol_time: Newton's error then stays a tenth of the local error each
+        step may make, as SUNDIALS does, instead of a thousandth (a third of the iterations)."""
+        if self.tol_time and self.tol == DEFAULT_TOL:
+            return max(TOL_RANGE[0], NEWTON_SHARE * self.tol_time)
+        return self.tol
 
 
 @dataclass(frozen=True)

@@ -105,7 +105,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
     """
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
-                       solver.tol, solver.max_iter)
+                       solver.step_tol, solver.max_iter)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
     t0 = time.perf_counter()
@@ -137,11 +137,14 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     error = stop = None
     n = done
     try:
-        if start is None:       # the first row, here so that a write error is reported like any other
-            rec.record(state.t, state.u, integ.energies(state), v=state.v)
-        at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
         if case is not None:
             keeper = resume.Checkpoints(out, case, n_steps)
+            if start is None:   # before the first row: it waits for no VTK frame (meshio's import)
+                checkpoint(force=True)
+        if start is None or not start.rows:     # the first row, here so that a write error is
+            rec.record(state.t, state.u, integ.energies(state), v=state.v)  # reported like any other
+        at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
+        if start is not None:
             checkpoint(force=True)
         with single_thread_blas(), step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
@@ -203,7 +206,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     if control:
         summary["steps"] = timing.steps - control.rejected
         summary["error_control"] = {"tol_time": solver.tol_time, "dt_max": solver.dt_max,
-                                    "rejected_steps": control.rejected}
+                                    "rejected_steps": control.rejected, "newton_tol": solver.step_tol}
     if error:
         summary["error"] = error
     if interrupted:

@@ -252,15 +252,14 @@ class PlateModel:
     def point_matrix(self, points, order=(0, 0)):
         """Sparse (3·npts, n_dof) map of global coordinates to positions at material points
         (or, with order = (o1, o2), to the derivatives ∂^(o1+o2) r / ∂p1^o1 ∂p2^o2 there)."""
-        rows, cols, vals = [], [], []
-        for i, (p1, p2) in enumerate(points):
-            e, l1, l2 = self.mesh.locate(p1, p2)
-            S = shape_functions(l1, l2, self.mesh.da, self.mesh.db, order)
-            for c in range(3):
-                rows += [3 * i + c] * 16
-                cols += list(self.mesh.dofs[e, c::3])
-                vals += list(S)
-        return sps.csr_matrix((vals, (rows, cols)), shape=(3 * len(points), self.mesh.n_dof))
+        n = len(points)
+        where = [self.mesh.locate(p1, p2) for p1, p2 in points]
+        S = np.array([shape_functions(l1, l2, self.mesh.da, self.mesh.db, order) for _, l1, l2 in where])
+        # Row 3i + c takes the 16 shape-function values on the c-components of point i's element.
+        cols = self.mesh.dofs[[e for e, _, _ in where]].reshape(n, 16, 3).transpose(0, 2, 1)
+        rows = np.broadcast_to(np.arange(3 * n).reshape(n, 3, 1), cols.shape)
+        vals = np.broadcast_to(S.reshape(n, 1, 16), cols.shape)
+        return sps.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * n, self.mesh.n_dof))
 
     def surface_grid(self, per_element=4):
         """Points sampling the mid-surface, and quads over them, for VTK output."""

@@ -1,7 +1,9 @@
 """What a run leaves in its folder: summary.json, points.csv, energies.csv, bodies.csv (with
 rigid bodies), fields.csv (with [output] fields), VTK, a PNG plot.
 
-Rows are flushed as they are recorded, so a run that stops early leaves readable files.
+Rows are flushed at least every FLUSH_EVERY_S of wall time, before each checkpoint and on
+close, so a run that stops early leaves readable files (a flush a row released the GIL three
+times a step, and the VTK writer thread then held it for up to its switch interval).
 """
 import csv
 import json
@@ -164,6 +166,11 @@ class VTKSeries:
                 return
 
     @property
+    def busy(self):
+        """Whether frames handed over are still being written."""
+        return self._queue.unfinished_tasks > 0
+
+    @property
     def failed(self):
         """Whether a frame could not be written."""
         return self._error is not None
@@ -216,6 +223,7 @@ class VTKSeries:
 
 
 MAX_CURVES = 10      # output points drawn in a run's figures
+FLUSH_EVERY_S = 0.25  # s of wall time a recorded row may wait in the files' buffers
 MAX_SAMPLES = 5000   # times drawn per curve (evenly thinned beyond, the last kept)
 
 
@@ -253,6 +261,8 @@ class Recorder:
                 f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"], append)
         self.vtk_every = vtk_every
         self.plot_info = None
+        self._files = [self._pf, self._ef] + ([self._ff] if self.fields else []) + ([self._bf] if self._bodies else [])
+        self._flushed = time.perf_counter()
 
     def _open(self, name, header, append):
         fh = open(self.out / name, "a" if append else "w", newline="")  # noqa: SIM115 (closed by close())
@@ -276,33 +286,34 @@ class Recorder:
         self._points.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in pos.ravel()])
         self._energies.writerow([f"{t:.9g}"] + [f"{energies[k]:.12g}" for k in
                                                 ("kinetic", "strain", "external", "dissipated", "total")])
-        self._pf.flush()
-        self._ef.flush()
         if self._bodies:
             positions = self.model.body_positions(u).ravel()
             self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in positions])
-            self._bf.flush()
         if self.fields:
             if v is None and "velocity" in self.fields:
                 raise ValueError("the velocity field needs the velocities: record(..., v=...)")
             values = self._sampler.evaluate(x, None if v is None else velocity_of(self.model, v))
             row = np.column_stack([values[f].reshape(len(self.points), -1) for f in self.fields])
             self._field_rows.writerow([f"{t:.9g}"] + [f"{val:.12g}" for val in row.ravel()])
-            self._ff.flush()
+        if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
+            self.flush()
         if self.vtk and step % self.vtk_every == 0:
             self.vtk.write(t, x, v, u)
+
+    def flush(self):
+        """Every row recorded so far onto the disk (the OS's, not synced)."""
+        for fh in self._files:
+            if not fh.closed:
+                fh.flush()
+        self._flushed = time.perf_counter()
 
     def close(self):
         try:
             if self.vtk:
                 self.vtk.close()
         finally:
-            self._pf.close()
-            self._ef.close()
-            if self.fields:
-                self._ff.close()
-            if self._bodies:
-                self._bf.close()
+            for fh in self._files:
+                fh.close()
 
     def plot(self, title=""):
         """displacements.png (the points' displacements against time, as the paper's Fig. 9)

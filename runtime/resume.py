@@ -32,6 +32,7 @@ CASE_FILE = "case.json"
 CHECKPOINT = "state.npz"
 CHECKPOINT_EVERY = 0.5     # s of wall time between checkpoints at recorded rows, at least
 MAX_SHARE = 0.002          # and at most this share of the wall time spent writing them
+LATE = 4                   # times that interval a checkpoint waits for the VTK writer to be idle
 FORMAT = 1
 _STATE = ("u", "v", "acc", "a", "lam")
 _SCALARS = ("t", "dissipated", "damping_power", "scale", "h_next")
@@ -166,12 +167,17 @@ class Checkpoints:
         if recorder.vtk:
             if recorder.vtk.failed:     # no checkpoint past a frame that is not there
                 return
-            recorder.vtk.flush()        # the frames it lists are on disk (or this raises)
+            # The frames it lists must be on disk: rather than wait for the writer thread,
+            # a checkpoint that is not forced waits for a row where it has caught up.
+            if not force and recorder.vtk.busy and now - self.written < LATE * self.wait:
+                return
+            recorder.vtk.flush()        # (or this raises)
+        recorder.flush()                # the rows it counts are on disk
         arrays = {k: getattr(state, k) for k in _STATE}
         arrays.update({k: np.float64(getattr(state, k)) for k in _SCALARS})
         vtk = recorder.vtk.frames[:frames] if recorder.vtk else []
         meta = {"format": FORMAT, "step": step, "n_steps": self.n_steps, "rows": rows,
-                "row_t": recorder.times[rows - 1], "frames": vtk, "timing": dataclasses.asdict(timing),
+                "row_t": recorder.times[rows - 1] if rows else 0.0, "frames": vtk, "timing": dataclasses.asdict(timing),
                 "wall_time_s": wall_time_s, "case_hash": self.hash, "t_end": self.t_end}
         buffer = io.BytesIO()
         np.savez(buffer, meta=np.array(json.dumps(meta)), **arrays)

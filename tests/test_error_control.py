@@ -64,3 +64,28 @@ def test_a_case_with_tol_time_runs_under_error_control(tmp_path):
     data["solver"] = {"dt": 1e-3, "t_end": 0.05, "dt_max": 1e-2}
     with pytest.raises(CaseError, match="dt_max"):
         parse_case(data)
+
+
+def test_the_newton_tolerance_follows_tol_time(tmp_path):
+    from ancf import parse_case, run
+    from ancf.case import Solver
+    assert Solver().step_tol == 1e-8 and Solver(tol_time=1e-5).step_tol == pytest.approx(1e-6)
+    assert Solver(tol_time=1e-5, tol=1e-10).step_tol == 1e-10     # an explicit tol is kept
+    assert Solver(tol_time=1e-10).step_tol == pytest.approx(1e-11)  # and tighter ones follow
+    data = {"plate": {"length": 0.4, "width": 0.02, "thickness": 4e-4},
+            "material": {"density": 7554, "E": 189e9, "nu": 0.0}, "mesh": {"n1": 4, "n2": 1},
+            "boundary": [{"edge": "p1=0", "type": "clamped"}],
+            "solver": {"dt": 1e-3, "t_end": 0.1, "tol_time": 1e-5},
+            "output": {"points": [[0.4, 0.01]], "vtk_every": 0, "plot": False}}
+    loose = run(parse_case(data), tmp_path / "loose", progress=False)
+    data["solver"]["tol"] = 1e-9
+    tight = run(parse_case(data), tmp_path / "tight", progress=False)
+    assert loose["error_control"]["newton_tol"] == pytest.approx(1e-6)
+    assert tight["error_control"]["newton_tol"] == 1e-9
+    # Fewer iterations (measured 259 against 397), and the tip where the tight run has it
+    # within Newton's share of the local error over the steps (both take the same 71 steps).
+    assert loose["timing"]["newton_iterations"] < 0.8 * tight["timing"]["newton_iterations"]
+    assert loose["steps"] == tight["steps"]
+    z = [s["points"][0]["position"][2] for s in (loose, tight)]
+    assert abs(z[0] - z[1]) <= tight["steps"] * 0.1 * 1e-5 * 0.4
+    assert abs(z[0] - z[1]) > 0     # (the two runs did differ)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import ancf.dynamic
+import ancf.output
 from ancf.case import load_case, parse_case
 from ancf.cli import main
 from ancf.resume import case_hash, decode, encode, load
@@ -150,6 +151,23 @@ def test_modified_newton_resumes_to_the_newton_tolerance(tmp_path, reference, mo
     assert a.shape == b.shape and np.array_equal(a[:, 0], b[:, 0]) and np.array_equal(a[:152], b[:152])
     assert 0 < np.abs(a - b).max() < 2.5e-8        # measured 3.6e-9 m (9e-9 m over 5000 steps)
     same_end(out, reference["modified"], atol=2.5e-8)
+
+
+def test_a_run_stopped_before_its_first_row_resumes_from_the_start(tmp_path, reference, monkeypatch, capsys):
+    # The first checkpoint is written before the first row (so that it waits for no VTK
+    # frame): a run that ends there has no rows, and resuming it is the whole run.
+    path, out = write(tmp_path, "full.toml", FULL), tmp_path / "o"
+
+    def killed(*args, **kwargs):
+        raise KeyboardInterrupt     # (as a kill would: nothing after the checkpoint)
+    with monkeypatch.context() as m:
+        m.setattr(ancf.output.Recorder, "record", killed)
+        assert main(["run", str(path), "--out", str(out), "--quiet"]) == 130
+    assert load(out).step == 0 and load(out).rows == 0 and len(table(out / "points.csv")) == 0
+    assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
+    for name in OUTPUTS:
+        assert (out / name).read_text() == (reference["full"] / name).read_text(), name
+    assert sorted(os.listdir(out / "vtk")) == sorted(os.listdir(reference["full"] / "vtk"))
 
 
 def fail_after(monkeypatch, t_fail):
