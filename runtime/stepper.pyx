@@ -26,8 +26,9 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpbtrs, dpotrf, dpotrs,
-                                         dtbtrs, dtrtrs)
+from scipy.linalg.cython_blas cimport sgemv, strsv
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpotrf, dpotrs, dtbtrs,
+                                         dtrtrs, spbtrf, stbtrs)
 
 import numpy as np
 
@@ -75,6 +76,7 @@ cdef double REFRESH_ITERATES = 6.0
 # Bandwidths up to which the banded factor's triangular solves are this file's loops, not LAPACK's
 # (bench_step: the strip's kd = 35 and the loaded plate's 59 faster here; 12 × 4's 83 slower).
 cdef int OWN_BAND = 64
+cdef int BLOCK = 64                  # columns of a wide band's blocks in the triangular solves (≤ OWN_BAND + 1)
 cdef int ANDERSON = 5
 
 
@@ -122,9 +124,12 @@ cdef class Stepper:
     # storage of the plate block
     cdef readonly str storage
     cdef int kind, kd, ldab
+    cdef int pad, ldc                   # Cholesky's compact band: zero rows above it, column length
     cdef const long[:, :, ::1] kmap
     cdef const long[::1] perm
     cdef double[::1] S, fac, tmp
+    cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
+    cdef bint single
     cdef int[::1] ipiv
     cdef bint chol
     cdef object factorize_sparse, solve_sparse
@@ -169,6 +174,7 @@ cdef class Stepper:
     cdef public bint corotate
     cdef double saved_norms[2]
     cdef public double fac_bp
+    cdef public double refresh_iterates     # (REFRESH_ITERATES; public for bench/bench_step.py)
     cdef public bint have_factor
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
@@ -208,6 +214,8 @@ cdef class Stepper:
         self.kmap, self.kd = st.positions, st.kd
         self.perm = st.perm
         self.ldab = 3 * st.kd + 1
+        self.pad = BLOCK - 1 if st.kd > OWN_BAND else 0
+        self.ldc = st.kd + 1 + self.pad
         self.S = np.zeros(st.size)
         self.fac = np.zeros(st.size if self.kind != 2 else 1)
         self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
@@ -250,6 +258,9 @@ cdef class Stepper:
         self.phi = np.zeros(max(self.m, 1))
         self.rhs = np.zeros(self.n + self.nw)
         self.tmp = np.zeros(self.n * max(1, self.nw))      # band-order copies of nw columns at most
+        self.single = self.kind == 1 and self.kd > OWN_BAND
+        self.fac32 = np.zeros(self.n * self.ldc if self.single else 1, dtype=np.float32)
+        self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
         self.saved = np.zeros(4 * self.N + self.m)
         nx = self.N + self.m
         self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
@@ -263,6 +274,7 @@ cdef class Stepper:
         self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
+        self.refresh_iterates = REFRESH_ITERATES
 
     # ------------------------------------------------------------------ the plate
     cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
@@ -680,7 +692,7 @@ cdef class Stepper:
     # ------------------------------------------------------------------ linear algebra
     cdef int _factorize(self) noexcept nogil:
         """Factorise the plate block, then the Schur complement of the border. 0, or 1 when singular."""
-        cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, nw = self.nw, one = 1
+        cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, nw = self.nw, one = 1, ldc = self.ldc
         cdef char uplo = b'U'
         cdef Py_ssize_t i, j, k
         cdef double c
@@ -694,12 +706,30 @@ cdef class Stepper:
                     self.pending = err
                     return 2
         else:
-            memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
             self.chol = True
             if self.kind == 0:
+                memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
                 dpotrf(&uplo, &n, &self.fac[0], &n, &info)
             else:
-                dpbtrf(&uplo, &n, &kd, &self.fac[kd], &ldab, &info)
+                # Cholesky's band is stored compactly (kd + 1 rows a column, not the 3kd + 1 of
+                # the storage, which leaves room for LU): a third of the memory the solves sweep.
+                # On wide bands BLOCK − 1 zero rows above it let the blocked solves take each
+                # block's rows above it as one dense matrix.
+                # A wide band's factor is single precision: it is a preconditioner of Newton's
+                # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
+                # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
+                # (they are memory-bound there) and factorise at twice the rate.
+                if self.single:
+                    for j in range(n):
+                        for i in range(self.pad):
+                            self.fac32[i + j * ldc] = 0.0
+                        for i in range(kd + 1):
+                            self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
+                    spbtrf(&uplo, &n, &kd, &self.fac32[self.pad], &ldc, &info)
+                else:
+                    for j in range(n):
+                        memcpy(&self.fac[j * ldc], &self.S[kd + j * ldab], (kd + 1) * sizeof(double))
+                    dpbtrf(&uplo, &n, &kd, &self.fac[0], &ldc, &info)
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
@@ -736,7 +766,7 @@ cdef class Stepper:
         """With A = UᵀU: Z = U⁻ᵀW into Y and Σ = C − ZᵀZ. The border's plate rows are one joint
         element's, at the end of the band's order, so Z is zero above their first row r0 and the
         forward substitution runs over the last rows only (A⁻¹W would cost two full solves a column)."""
-        cdef int n = self.n, nw = self.nw, kd = self.kd, ldab = self.ldab, info = 0, nn, kdd
+        cdef int n = self.n, nw = self.nw, kd = self.kd, ldc = self.ldc, info = 0, nn, kdd
         cdef char uplo = b'U'
         cdef char trans = b'T'
         cdef char diag = b'N'
@@ -758,9 +788,19 @@ cdef class Stepper:
             if self.kind == 0:
                 dtrtrs(&uplo, &trans, &diag, &nn, &nw, &self.fac[self.r0 + self.r0 * n], &n, &self.Y[self.r0], &n,
                        &info)
+            elif self.single:
+                kdd = min(kd, nn - 1)
+                for i in range(nw):
+                    for p in range(nn):
+                        self.tmp32[i * nn + p] = <float> self.Y[i * n + self.r0 + p]
+                stbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac32[self.pad + (kd - kdd) + self.r0 * ldc],
+                       &ldc, &self.tmp32[0], &nn, &info)
+                for i in range(nw):
+                    for p in range(nn):
+                        self.Y[i * n + self.r0 + p] = self.tmp32[i * nn + p]
             else:
                 kdd = min(kd, nn - 1)
-                dtbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac[kd + (kd - kdd) + self.r0 * ldab], &ldab,
+                dtbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac[(kd - kdd) + self.r0 * ldc], &ldc,
                        &self.Y[self.r0], &n, &info)
         for j in range(nw):
             for i in range(nw):
@@ -776,8 +816,8 @@ cdef class Stepper:
         cdef char diag = b'N'
         if self.kind == 0:
             dtrtrs(&uplo, &trans, &diag, &n, &one, &self.fac[0], &n, b, &n, &info)
-        elif self.kd > OWN_BAND:
-            dtbtrs(&uplo, &trans, &diag, &n, &kd, &one, &self.fac[kd], &ldab, b, &n, &info)
+        elif self.single:
+            self._blocks(b, trans)
         elif trans == b'T':
             self._band_forward(b)
         else:
@@ -788,12 +828,12 @@ cdef class Stepper:
     # than its arithmetic (a tenth of the strip's run under perf); on wide bands the BLAS
     # kernels are faster. Both sweep the columns of U, stored contiguously.
     cdef void _band_forward(self, double* b) noexcept nogil:
-        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac[2kd + i − j + j·ldab])."""
-        cdef int n = self.n, kd = self.kd, ldab = self.ldab, i, j, i0
+        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac[pad + kd + i − j + j·ldc])."""
+        cdef int n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0
         cdef const double* col
         cdef double s0, s1, s2, s3
         for j in range(n):
-            col = &self.fac[2 * kd - j + j * ldab]       # col[i] = U(i, j)
+            col = &self.fac[self.pad + kd - j + j * ldc]     # col[i] = U(i, j)
             i0 = j - kd if j > kd else 0
             s0 = s1 = s2 = s3 = 0.0                      # four sums: one is a chain of dependent adds
             i = i0
@@ -810,16 +850,49 @@ cdef class Stepper:
 
     cdef void _band_backward(self, double* b) noexcept nogil:
         """b = U⁻¹ b for the banded Cholesky factor."""
-        cdef int n = self.n, kd = self.kd, ldab = self.ldab, i, j, i0
+        cdef int n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0
         cdef const double* col
         cdef double x
         for j in range(n - 1, -1, -1):
-            col = &self.fac[2 * kd - j + j * ldab]
+            col = &self.fac[self.pad + kd - j + j * ldc]
             i0 = j - kd if j > kd else 0
             x = b[j] / col[j]
             b[j] = x
             for i in range(i0, j):
                 b[i] = b[i] - col[i] * x
+
+    # A wide band's single-precision factor in blocks of BLOCK columns, through level-2 BLAS
+    # (LAPACK's stbsv takes a column at a time). U(i, j) is at fac32[pad + kd + i + j·(ldc − 1)],
+    # so a block is a dense matrix with leading dimension ldc − 1 (as in dpbtrf); with the
+    # pad's zeros above the band, block column J = [j0, j1) and the kd rows above it are one.
+    cdef void _blocks(self, double* b, char trans) noexcept nogil:
+        """b = U⁻ᵀ b (trans 'T': each block less its rows above, then its triangle) or U⁻¹ b
+        ('N': backwards, each block's triangle, then the rows above less its part)."""
+        cdef int n = self.n, kd = self.kd, ld = self.ldc - 1, one = 1, j0, nb, r0, m, i
+        cdef float minus = -1.0, plus = 1.0
+        cdef char up = b'U'
+        cdef char nd = b'N'
+        cdef const float* U = &self.fac32[self.pad + kd]
+        cdef float* x = &self.tmp32[0]
+        for i in range(n):
+            x[i] = <float> b[i]
+        j0 = 0 if trans == b'T' else ((n - 1) // BLOCK) * BLOCK
+        while 0 <= j0 < n:
+            nb = min(BLOCK, n - j0)
+            r0 = max(0, j0 - kd)
+            m = j0 - r0
+            if trans == b'T':
+                if m > 0:
+                    sgemv(&trans, &m, &nb, &minus, &U[r0 + j0 * ld], &ld, &x[r0], &one, &plus, &x[j0], &one)
+                strsv(&up, &trans, &nd, &nb, &U[j0 + j0 * ld], &ld, &x[j0], &one)
+                j0 += BLOCK
+            else:
+                strsv(&up, &trans, &nd, &nb, &U[j0 + j0 * ld], &ld, &x[j0], &one)
+                if m > 0:
+                    sgemv(&trans, &m, &nb, &minus, &U[r0 + j0 * ld], &ld, &x[j0], &one, &plus, &x[r0], &one)
+                j0 -= BLOCK
+        for i in range(n):
+            b[i] = x[i]
 
     cdef void _solve_half(self, double* x) noexcept nogil:
         """The bordered system in place through Z = U⁻ᵀW: y = U⁻ᵀf, Σz = g − Zᵀy, x = U⁻¹(y − Zz)."""
@@ -872,12 +945,10 @@ cdef class Stepper:
         for c in range(nrhs):               # into the band's order, all columns at once
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
-        if self.chol and kd > OWN_BAND:
-            dpbtrs(&uplo, &n, &kd, &nrhs, &self.fac[kd], &ldab, &self.tmp[0], &n, &info)
-        elif self.chol:
+        if self.chol:
             for c in range(nrhs):
-                self._band_forward(&self.tmp[c * n])
-                self._band_backward(&self.tmp[c * n])
+                self._triangular(&self.tmp[c * n], b'T')
+                self._triangular(&self.tmp[c * n], b'N')
         else:
             dgbtrs(&trans, &n, &kd, &kd, &nrhs, &self.fac[0], &ldab, &self.ipiv[0], &self.tmp[0], &n, &info)
         for c in range(nrhs):
@@ -1078,7 +1149,7 @@ cdef class Stepper:
         cdef double target = lim * (1 - theta) / theta          # the increment that passes the test
         if dn <= target:
             return False
-        return log(target / dn) / log(theta) > 2 + REFRESH_ITERATES
+        return log(target / dn) / log(theta) > 2 + self.refresh_iterates
 
     cdef double _size(self, const double* du) noexcept nogil:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""

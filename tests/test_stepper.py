@@ -22,8 +22,8 @@ def plate(damping="none", n1=4, n2=2, g=-9.81):
                       gravity=(0, 0, g), damping=DAMPING[damping])
 
 
-def mechanism(joint="fixed", orientation="euler-parameters", damping="quadratic", axis=(0.0, 1.0, 0.0)):
-    p = plate(damping)
+def mechanism(joint="fixed", orientation="euler-parameters", damping="quadratic", axis=(0.0, 1.0, 0.0), n2=2):
+    p = plate(damping, n2=n2)
     offset = (0.0015, 0.0015, 0.0187)
     body = RigidBody(0.26, (82.1e-6, 72.9e-6, 149e-6), tuple(np.array([0.4, 0.1, 0.0]) + offset), (0.4, 0.1),
                      joint, offset, axis, orientation)
@@ -66,12 +66,14 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
 
 
 @pytest.mark.parametrize("newton", ["full", "modified"])
-@pytest.mark.parametrize("storage", ["dense", "banded", "sparse"])
-def test_every_storage_gives_the_same_steps(storage, newton):
+@pytest.mark.parametrize("storage,n2", [("dense", 2), ("banded", 2), ("banded", 6), ("sparse", 2)])
+def test_every_storage_gives_the_same_steps(storage, n2, newton):
     # (modified: the turned, accelerated matrix through the half border (dense, banded) and
-    # through A⁻¹W with CHOLMOD (sparse) takes the same iterates)
-    system = mechanism("fixed")
-    runs = {}
+    # through A⁻¹W with CHOLMOD (sparse) takes the same iterates; a 4 × 2 plate's band, 59,
+    # is solved by the stepper's own loops, a 4 × 6 plate's, 95, in single precision in
+    # blocks through BLAS)
+    system = mechanism("fixed", n2=n2)
+    runs, iterations = {}, {}
     for kind in ("dense", storage):
         integ = Integrator(system, 2e-3, 0.8, newton=newton)
         integ._stepper = Stepper(system.step_layout(storage=kind))
@@ -79,8 +81,14 @@ def test_every_storage_gives_the_same_steps(storage, newton):
         with single_thread_blas():
             for _ in range(60 if newton == "modified" else 20):
                 s = integ.advance(s, 2e-3)
-        runs[kind] = s.u
-    assert np.abs(runs[storage] - runs["dense"]).max() < 1e-11
+        runs[kind], iterations[kind] = s.u, integ.timing.iterations
+    if n2 == 2:
+        assert np.abs(runs[storage] - runs["dense"]).max() < 1e-11
+    else:
+        # A single-precision factor: other iterates, each step within tol·length of its
+        # solution; and as good a matrix (a wrong solve would cost iterates, not accuracy).
+        assert np.abs(runs[storage] - runs["dense"]).max() < 20 * 1e-8 * system.length
+        assert abs(iterations[storage] - iterations["dense"]) <= 0.05 * iterations["dense"]
 
 
 def tip_history(system, steps, dt, layout=None, **kw):
