@@ -243,6 +243,7 @@ class Recorder:
             rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
             self.times = rows[:, 0].tolist()
             self.positions = list(rows[:, 1:].reshape(len(rows), len(self.points), 3))
+        self._files = []                # the CSVs, as _open makes them
         self._pf, self._points = self._open("points.csv",
                                             ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
                                                                    for c in "xyz"], append)
@@ -261,11 +262,11 @@ class Recorder:
                 f"{c}{i + 1}" for i in range(len(model.bodies)) for c in "xyz"], append)
         self.vtk_every = vtk_every
         self.plot_info = None
-        self._files = [self._pf, self._ef] + ([self._ff] if self.fields else []) + ([self._bf] if self._bodies else [])
         self._flushed = time.perf_counter()
 
     def _open(self, name, header, append):
         fh = open(self.out / name, "a" if append else "w", newline="")  # noqa: SIM115 (closed by close())
+        self._files.append(fh)
         writer = csv.writer(fh)
         if not append:
             writer.writerow(header)

@@ -177,7 +177,8 @@ class Checkpoints:
         arrays.update({k: np.float64(getattr(state, k)) for k in _SCALARS})
         vtk = recorder.vtk.frames[:frames] if recorder.vtk else []
         meta = {"format": FORMAT, "step": step, "n_steps": self.n_steps, "rows": rows,
-                "row_t": recorder.times[rows - 1] if rows else 0.0, "frames": vtk, "timing": dataclasses.asdict(timing),
+                "row_t": recorder.times[rows - 1] if rows else 0.0, "frames": vtk,
+                "timing": dataclasses.asdict(timing),
                 "wall_time_s": wall_time_s, "case_hash": self.hash, "t_end": self.t_end}
         buffer = io.BytesIO()
         np.savez(buffer, meta=np.array(json.dumps(meta)), **arrays)

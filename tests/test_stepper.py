@@ -66,13 +66,14 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
 
 
 @pytest.mark.parametrize("newton", ["full", "modified"])
-@pytest.mark.parametrize("storage,n2", [("dense", 2), ("banded", 2), ("banded", 6), ("sparse", 2)])
-def test_every_storage_gives_the_same_steps(storage, n2, newton):
+@pytest.mark.parametrize("storage,n2,body", [("dense", 2, True), ("banded", 2, True), ("banded", 6, True),
+                                             ("banded", 6, False), ("sparse", 2, True)])
+def test_every_storage_gives_the_same_steps(storage, n2, body, newton):
     # (modified: the turned, accelerated matrix through the half border (dense, banded) and
     # through A⁻¹W with CHOLMOD (sparse) takes the same iterates; a 4 × 2 plate's band, 59,
     # is solved by the stepper's own loops, a 4 × 6 plate's, 95, in single precision in
-    # blocks through BLAS)
-    system = mechanism("fixed", n2=n2)
+    # blocks through BLAS, with the body's border or without)
+    system = mechanism("fixed", n2=n2) if body else plate("quadratic", n2=n2)
     runs, iterations = {}, {}
     for kind in ("dense", storage):
         integ = Integrator(system, 2e-3, 0.8, newton=newton)
