@@ -5,11 +5,12 @@ Rows are flushed at least every FLUSH_EVERY_S of wall time, before each checkpoi
 close, so a run that stops early leaves readable files (a flush a row released the GIL three
 times a step, and the VTK writer thread then held it for up to its switch interval).
 """
+import collections
 import csv
 import json
-import queue
+import multiprocessing
+import signal
 import sys
-import threading
 import time
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -81,34 +82,54 @@ def _collection_rows(t, names):
             n in enumerate(names)]
 
 
-FRAMES_AHEAD = 8       # frames handed to the writer thread and not yet written, at most
-SWITCH_INTERVAL_S = 5e-4   # the GIL's switch interval while a writer runs
-_writers = {"running": 0, "interval": None}
+FRAMES_AHEAD = 8       # frames handed to the writer process and not yet written, at most
+PROCESS_MAX_UNKNOWNS = 50_000   # larger models write their frames in line (see VTKSeries)
 
 
-def _writers_started():
-    # The steps give up the GIL while they iterate and need it back at once: with the
-    # default 5 ms switch interval they would wait for a writer at each step. Process-wide,
-    # so set by the first writer and put back by the last.
-    if _writers["running"] == 0:
-        _writers["interval"] = sys.getswitchinterval()
-        sys.setswitchinterval(SWITCH_INTERVAL_S)
-    _writers["running"] += 1
+def _can_fork():
+    # A daemonic process (a Dask worker) may not have children; fork is POSIX only.
+    return "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon
 
 
-def _writers_stopped():
-    _writers["running"] -= 1
-    if _writers["running"] == 0:
-        sys.setswitchinterval(_writers["interval"])
+def _frame_writer(series, conn):
+    """The writer process: frames from conn until None, one answer a frame, in order ("done",
+    or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
+    so it has the series as the parent had it; the parent's signals are not its own (it
+    ends when the parent closes or dies)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    series._conn.close()        # the parent's end: so that the parent's death is an EOF here
+    failed = False
+    try:
+        while (item := conn.recv()) is not None:
+            if failed:
+                conn.send(("skipped",))
+                continue
+            try:
+                series._frame(*item)
+                conn.send(("done",))
+            except BaseException as err:    # noqa: BLE001 (the parent raises it)
+                failed = True
+                try:
+                    conn.send(("error", err))
+                except Exception:           # noqa: BLE001 (not picklable: say what it was)
+                    conn.send(("error", RuntimeError(f"{type(err).__name__}: {err}")))
+        conn.send(("closed",))
+    except (EOFError, BrokenPipeError):      # the parent is gone
+        pass
 
 
 class VTKSeries:
     """Deformed mid-surface frames with their fields (.vtu, via meshio; ancf.fields), the
     rigid bodies as a second block (part 1) of each frame, and a ParaView collection (.pvd).
 
-    Frames are written by a thread of their own, beside the steps (which leave Python while
-    they iterate): a frame costs as much as a few steps. `flush` waits for them. An error of
-    the writer is raised by the next write or flush (and by close, if nothing raised it
+    A frame costs as much as a few steps of a small model, so frames are written by a
+    forked process of their own, beside the steps: a thread (as before) held the GIL that
+    the steps need between their iterations, and cost the loaded plate's run a third of its
+    time. Models of more than PROCESS_MAX_UNKNOWNS unknowns (whose steps dwarf a frame, and
+    whose memory a fork would copy page by page as the steps rewrite it), daemonic
+    processes and systems without fork write them in line. `flush` waits for them. An error
+    of the writer is raised by the next write or flush (and by close, if nothing raised it
     before); `failed` stays true, so that no checkpoint lists frames past it.
     """
 
@@ -121,23 +142,72 @@ class VTKSeries:
         self.P = self.fields.P
         self.frames, self._rows, self._written = [], [], -float("inf")
         self._done = 0                          # frames written (the collection lists only those)
-        self._queue, self._thread, self._error = queue.Queue(FRAMES_AHEAD), None, None
-        self._reported = False
+        self._error, self._reported = None, False
+        self._process = self._conn = None
+        self._pending = collections.deque()     # frames handed to the process, not yet answered
+        self._in_line = model.n + model.m > PROCESS_MAX_UNKNOWNS or not _can_fork()
 
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
         "velocity" field); q: the system coordinates (for the bodies' block)."""
+        self._collect()
         self._raise()
         names = [f"plate_{len(self.frames):05d}.vtu"]
         if q is not None and self.model.bodies:
             names.append(f"bodies_{len(self.frames):05d}.vtu")
         self.frames.append((t, names))
-        if self._thread is None:
-            _writers_started()
-            self._thread = threading.Thread(target=self._writer, name="ancf-vtk", daemon=True)
-            self._thread.start()
-        self._queue.put((t, names, np.array(x), None if v is None else np.array(v),
-                         None if q is None else np.array(q)))
+        item = (t, names, np.array(x), None if v is None else np.array(v), None if q is None else np.array(q))
+        if self._in_line:
+            try:
+                self._frame(*item)
+            except BaseException as err:
+                self._error, self._reported = err, True
+                raise
+            return
+        if self._process is None:
+            self._start()
+        while self._conn is not None and len(self._pending) >= FRAMES_AHEAD:
+            self._collect(wait=True)
+        try:
+            self._conn.send(item)
+            self._pending.append((t, names))
+        except (OSError, AttributeError):   # the writer is gone (conn None: it ended): say why
+            self._collect()
+            self._raise()
+
+    def _start(self):
+        sys.stdout.flush()          # (or the child, which has the buffers too, writes them again)
+        sys.stderr.flush()
+        self._conn, child = multiprocessing.Pipe()
+        self._process = multiprocessing.get_context("fork").Process(
+            target=_frame_writer, args=(self, child), name="ancf-vtk", daemon=True)
+        self._process.start()
+        child.close()
+
+    def _collect(self, wait=False):
+        """The writer's answers so far (wait: for one at least)."""
+        if self._conn is None:
+            return
+        try:
+            while self._conn.poll(None if wait else 0):
+                wait = False
+                answer = self._conn.recv()
+                if answer[0] == "closed":
+                    self._conn.close()
+                    self._conn = None
+                    return
+                t, names = self._pending.popleft()
+                if answer[0] == "done":     # (the collection lists only frames written)
+                    self._rows += _collection_rows(t, names)
+                    self._done += 1
+                elif answer[0] == "error" and self._error is None:
+                    self._error = answer[1]
+        except (EOFError, OSError):
+            self._process.join()
+            self._error = self._error or RuntimeError(
+                f"the VTK writer process ended unexpectedly (exit code {self._process.exitcode})")
+            self._pending.clear()
+            self._conn = None
 
     def _frame(self, t, names, x, v, q):
         import meshio
@@ -152,27 +222,16 @@ class VTKSeries:
         if time.perf_counter() - self._written > COLLECTION_EVERY_S:
             self._collection()
 
-    def _writer(self):
-        while True:
-            item = self._queue.get()
-            try:
-                if item is not None and self._error is None:
-                    self._frame(*item)
-            except BaseException as err:    # noqa: BLE001 (kept for the caller: _raise)
-                self._error = err
-            finally:
-                self._queue.task_done()
-            if item is None:
-                return
-
     @property
     def busy(self):
         """Whether frames handed over are still being written."""
-        return self._queue.unfinished_tasks > 0
+        self._collect()
+        return bool(self._pending)
 
     @property
     def failed(self):
         """Whether a frame could not be written."""
+        self._collect()
         return self._error is not None
 
     def _raise(self, again=True):
@@ -182,8 +241,8 @@ class VTKSeries:
 
     def flush(self):
         """Wait until every frame handed over is written (or raise what stopped the writer)."""
-        if self._thread is not None:
-            self._queue.join()
+        while self._conn is not None and self._pending:
+            self._collect(wait=True)
         self._raise()
 
     def restore(self, frames):
@@ -202,13 +261,18 @@ class VTKSeries:
     def close(self):
         """Write the frames handed over, stop the writer, and write the collection of all
         frames written (plate.pvd)."""
-        if self._thread is not None:
-            self._queue.put(None)
+        if self._process is not None:
             try:
-                self._thread.join()
+                if self._conn is not None:
+                    try:
+                        self._conn.send(None)
+                    except OSError:
+                        pass                # (gone: _collect says so)
+                while self._conn is not None:
+                    self._collect(wait=True)
             finally:
-                self._thread = None
-                _writers_stopped()
+                self._process.join()
+                self._process = None
         self._collection()
         self._raise(again=False)
 

@@ -1,13 +1,16 @@
 """Fields on the VTK frames against closed forms, the bodies' block, fields.csv, `ancf animate`."""
 import csv
 import json
+import os
 import shutil
+import signal
 from pathlib import Path
 
 import meshio
 import numpy as np
 import pytest
 
+import ancf.output
 from ancf.animate import AnimateError, animate, read_series
 from ancf.case import CaseError, load_case, parse_case
 from ancf.cli import main
@@ -333,10 +336,12 @@ def test_body_size_and_output_fields_are_validated():
         case_with(output={"fields": "eps11"})
 
 
-def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collection(tmp_path, monkeypatch):
-    # Frames are written by a thread: its error comes back at the next write or flush (and
-    # `failed` stays true, so that no checkpoint lists a frame that is not there), and
-    # plate.pvd lists the frames written before it.
+@pytest.mark.parametrize("in_line", [False, True])
+def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collection(tmp_path, monkeypatch,
+                                                                                    in_line):
+    # Frames are written by a forked process (or in line: large models): its error comes
+    # back at the next write or flush (and `failed` stays true, so that no checkpoint lists
+    # a frame that is not there), and plate.pvd lists the frames written before it.
     model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
     real, calls = meshio.Mesh.write, []
 
@@ -346,11 +351,13 @@ def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collecti
             raise OSError(28, "No space left on device")
         return real(self, path, *args, **kw)
     monkeypatch.setattr(meshio.Mesh, "write", write)
+    monkeypatch.setattr(ancf.output, "PROCESS_MAX_UNKNOWNS", 0 if in_line else 10**9)
     series = VTKSeries(tmp_path, model)
-    for k in range(3):
-        series.write(0.1 * k, model.x0)
     with pytest.raises(OSError, match="No space left"):
+        for k in range(3):
+            series.write(0.1 * k, model.x0)
         series.flush()
+    assert (series._process is None) == in_line
     with pytest.raises(OSError, match="No space left"):
         series.write(0.3, model.x0)
     series.close()              # already reported: closing does not raise it a third time
@@ -358,6 +365,21 @@ def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collecti
     listed = (tmp_path / "plate.pvd").read_text()
     assert "plate_00001.vtu" in listed and "plate_00002.vtu" not in listed
     assert sorted(p.name for p in (tmp_path / "vtk").iterdir()) == ["plate_00000.vtu", "plate_00001.vtu"]
+
+
+def test_a_writer_process_that_dies_is_reported(tmp_path):
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    series = VTKSeries(tmp_path, model)
+    series.write(0.0, model.x0)
+    series.flush()
+    os.kill(series._process.pid, signal.SIGKILL)
+    series._process.join()
+    with pytest.raises(RuntimeError, match=r"the VTK writer process ended unexpectedly \(exit code -9\)"):
+        series.write(0.1, model.x0)
+        series.flush()
+    assert series.failed
+    series.close()
+    assert "plate_00000.vtu" in (tmp_path / "plate.pvd").read_text()
 
 
 def test_a_writer_fault_mid_run_ends_in_a_failed_summary(tmp_path, monkeypatch, capsys):
