@@ -1,17 +1,18 @@
 """What a run leaves in its folder: summary.json, points.csv, energies.csv, bodies.csv (with
 rigid bodies), fields.csv (with [output] fields), VTK, a PNG plot.
 
-Rows are flushed at least every FLUSH_EVERY_S of wall time, before each checkpoint and on
-close, so a run that stops early leaves readable files (a flush a row released the GIL three
-times a step, and the VTK writer thread then held it for up to its switch interval).
+Rows are flushed by the first row recorded FLUSH_EVERY_S of wall time after the last flush,
+before each checkpoint and on close, so a run that stops early leaves readable files (a
+flush a row cost three system calls a step).
 """
 import collections
 import csv
 import json
 import multiprocessing
+import pickle
 import signal
-import sys
 import time
+import warnings
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -84,6 +85,7 @@ def _collection_rows(t, names):
 
 FRAMES_AHEAD = 8       # frames handed to the writer process and not yet written, at most
 PROCESS_MAX_UNKNOWNS = 50_000   # larger models write their frames in line (see VTKSeries)
+WRITER_GRACE_S = 60.0  # s a writer process that has its last frame may take to end
 
 
 def _can_fork():
@@ -108,15 +110,21 @@ def _frame_writer(series, conn):
             try:
                 series._frame(*item)
                 conn.send(("done",))
-            except BaseException as err:    # noqa: BLE001 (the parent raises it)
+            except Exception as err:        # noqa: BLE001 (the parent raises it)
                 failed = True
-                try:
-                    conn.send(("error", err))
-                except Exception:           # noqa: BLE001 (not picklable: say what it was)
-                    conn.send(("error", RuntimeError(f"{type(err).__name__}: {err}")))
+                conn.send(("error", _portable(err)))
         conn.send(("closed",))
-    except (EOFError, BrokenPipeError):      # the parent is gone
+    except (EOFError, OSError):             # the parent is gone (maybe in the middle of a message)
         pass
+
+
+def _portable(err):
+    """err, or what it said if it cannot make the way through a pipe and back."""
+    try:
+        pickle.loads(pickle.dumps(err))
+        return err
+    except Exception:                       # noqa: BLE001
+        return RuntimeError(f"{type(err).__name__}: {err}")
 
 
 class VTKSeries:
@@ -168,21 +176,46 @@ class VTKSeries:
             self._start()
         while self._conn is not None and len(self._pending) >= FRAMES_AHEAD:
             self._collect(wait=True)
+        self._raise()                       # (the writer may have ended meanwhile)
         try:
             self._conn.send(item)
-            self._pending.append((t, names))
-        except (OSError, AttributeError):   # the writer is gone (conn None: it ended): say why
-            self._collect()
+        except OSError:                     # the writer is gone: say why
+            self._collect(wait=True)
             self._raise()
+            raise
+        except BaseException:
+            # A second Ctrl-C in the middle of the message: the rest of the stream would be
+            # read as this frame's, so the writer is stopped (the frames it answered stay).
+            self._abandon()
+            raise
+        self._pending.append((t, names))
 
     def _start(self):
-        sys.stdout.flush()          # (or the child, which has the buffers too, writes them again)
-        sys.stderr.flush()
         self._conn, child = multiprocessing.Pipe()
         self._process = multiprocessing.get_context("fork").Process(
             target=_frame_writer, args=(self, child), name="ancf-vtk", daemon=True)
-        self._process.start()
+        with warnings.catch_warnings():     # Python 3.12+: the steps' BLAS/OpenMP threads do
+            warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
+            self._process.start()           # not run in the child, which only writes files
         child.close()
+
+    def _end(self, kill=False):
+        """The writer process ended: at once (kill), or once it reads the end of its input."""
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+        if kill:
+            self._process.kill()
+        self._process.join(WRITER_GRACE_S)
+        if self._process.is_alive():        # (stuck: no frame takes that long)
+            self._process.kill()
+            self._process.join()
+
+    def _abandon(self):
+        self._end(kill=True)
+        self._pending.clear()
+        if self._error is None:             # (not raised again: the interrupt is the story)
+            self._error, self._reported = RuntimeError("the VTK writer was stopped mid-frame"), True
 
     def _collect(self, wait=False):
         """The writer's answers so far (wait: for one at least)."""
@@ -191,7 +224,12 @@ class VTKSeries:
         try:
             while self._conn.poll(None if wait else 0):
                 wait = False
-                answer = self._conn.recv()
+                try:
+                    answer = self._conn.recv()
+                except (EOFError, OSError):
+                    raise
+                except Exception as err:    # noqa: BLE001 (an answer that does not unpickle)
+                    answer = ("error", RuntimeError(f"the VTK writer's answer could not be read: {err}"))
                 if answer[0] == "closed":
                     self._conn.close()
                     self._conn = None
@@ -203,11 +241,10 @@ class VTKSeries:
                 elif answer[0] == "error" and self._error is None:
                     self._error = answer[1]
         except (EOFError, OSError):
-            self._process.join()
+            self._end()
             self._error = self._error or RuntimeError(
                 f"the VTK writer process ended unexpectedly (exit code {self._process.exitcode})")
             self._pending.clear()
-            self._conn = None
 
     def _frame(self, t, names, x, v, q):
         import meshio
@@ -270,8 +307,12 @@ class VTKSeries:
                         pass                # (gone: _collect says so)
                 while self._conn is not None:
                     self._collect(wait=True)
+            except BaseException:
+                if self._conn is not None:  # interrupted while waiting: stop it
+                    self._abandon()
+                raise
             finally:
-                self._process.join()
+                self._end()
                 self._process = None
         self._collection()
         self._raise(again=False)
@@ -303,8 +344,10 @@ class Recorder:
         self._positions = Positions(self.P)
         self.ref = self._positions(model.plate.x0)
         self.times, self.positions = [], []
-        if append:      # the rows so far, for the figures
-            rows = np.loadtxt(self.out / "points.csv", delimiter=",", skiprows=1, ndmin=2)
+        if append:      # the rows so far, for the figures (none: a checkpoint before the first)
+            lines = (self.out / "points.csv").read_text().splitlines()[1:]
+            rows = (np.loadtxt(lines, delimiter=",", ndmin=2) if lines
+                    else np.empty((0, 1 + 3 * len(self.points))))
             self.times = rows[:, 0].tolist()
             self.positions = list(rows[:, 1:].reshape(len(rows), len(self.points), 3))
         self._files = []                # the CSVs, as _open makes them
@@ -329,7 +372,8 @@ class Recorder:
         self._flushed = time.perf_counter()
 
     def _open(self, name, header, append):
-        fh = open(self.out / name, "a" if append else "w", newline="")  # noqa: SIM115 (closed by close())
+        # (a large buffer: between flushes the OS sees no half rows, which a kill would leave)
+        fh = open(self.out / name, "a" if append else "w", newline="", buffering=1 << 20)  # noqa: SIM115
         self._files.append(fh)
         writer = csv.writer(fh)
         if not append:

@@ -382,6 +382,47 @@ def test_a_writer_process_that_dies_is_reported(tmp_path):
     assert "plate_00000.vtu" in (tmp_path / "plate.pvd").read_text()
 
 
+class _Odd(Exception):
+    def __init__(self, a, b):               # pickles, but does not unpickle
+        super().__init__(f"{a} {b}")
+
+
+def test_a_writer_error_that_cannot_travel_still_arrives(tmp_path, monkeypatch):
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+
+    def write(self, path, *args, **kw):
+        raise _Odd("odd", "fault")
+    monkeypatch.setattr(meshio.Mesh, "write", write)
+    series = VTKSeries(tmp_path, model)
+    series.write(0.0, model.x0)
+    with pytest.raises(RuntimeError, match="_Odd: odd fault"):
+        series.flush()
+    series.close()
+    assert series.failed and "plate_00000" not in (tmp_path / "plate.pvd").read_text()
+
+
+def test_an_interrupt_in_the_middle_of_a_frame_stops_the_writer(tmp_path):
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    series = VTKSeries(tmp_path, model)
+    series.write(0.0, model.x0)
+    series.flush()
+    real = series._conn
+
+    class Interrupted:                      # a second Ctrl-C while the frame is half sent
+        def send(self, item):
+            real.send_bytes(b"half a frame")
+            raise KeyboardInterrupt
+        def __getattr__(self, name):
+            return getattr(real, name)
+    series._conn = Interrupted()
+    with pytest.raises(KeyboardInterrupt):
+        series.write(0.1, model.x0)
+    assert series.failed and not series._process.is_alive()
+    series.close()                          # at once, and without raising again
+    listed = (tmp_path / "plate.pvd").read_text()
+    assert "plate_00000.vtu" in listed and "plate_00001.vtu" not in listed
+
+
 def test_a_writer_fault_mid_run_ends_in_a_failed_summary(tmp_path, monkeypatch, capsys):
     # Not an OSError: a fault of ours in the frame writer. The run stops, says so, and keeps
     # its summary and rows; the last checkpoint is from before the frame.

@@ -168,6 +168,7 @@ def test_a_run_stopped_before_its_first_row_resumes_from_the_start(tmp_path, ref
     for name in OUTPUTS:
         assert (out / name).read_text() == (reference["full"] / name).read_text(), name
     assert sorted(os.listdir(out / "vtk")) == sorted(os.listdir(reference["full"] / "vtk"))
+    assert "warnings" not in summary(out)     # (no rows to read back is not worth one)
 
 
 def fail_after(monkeypatch, t_fail):
