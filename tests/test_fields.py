@@ -4,6 +4,7 @@ import json
 import os
 import shutil
 import signal
+import threading
 from pathlib import Path
 
 import meshio
@@ -383,8 +384,9 @@ def test_a_writer_process_that_dies_is_reported(tmp_path):
 
 
 class _Odd(Exception):
-    def __init__(self, a, b):               # pickles, but does not unpickle
+    def __init__(self, a, b):
         super().__init__(f"{a} {b}")
+        self.lock = threading.Lock()        # cannot be pickled (not even with tblib's help)
 
 
 def test_a_writer_error_that_cannot_travel_still_arrives(tmp_path, monkeypatch):
