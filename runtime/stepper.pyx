@@ -174,7 +174,6 @@ cdef class Stepper:
     cdef public bint corotate
     cdef double saved_norms[2]
     cdef public double fac_bp
-    cdef public double refresh_iterates     # (REFRESH_ITERATES; public for bench/bench_step.py)
     cdef public bint have_factor
     cdef readonly double t_assembly, t_factor, t_solve, t_kernels
     cdef readonly long iterations, factorizations, rollbacks, refreshes_dt
@@ -274,7 +273,6 @@ cdef class Stepper:
         self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
-        self.refresh_iterates = REFRESH_ITERATES
 
     # ------------------------------------------------------------------ the plate
     cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
@@ -719,10 +717,8 @@ cdef class Stepper:
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
                 # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
                 # (they are memory-bound there) and factorise at twice the rate.
-                if self.single:
+                if self.single:         # (the pad rows: zeros since allocation, never written)
                     for j in range(n):
-                        for i in range(self.pad):
-                            self.fac32[i + j * ldc] = 0.0
                         for i in range(kd + 1):
                             self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
                     spbtrf(&uplo, &n, &kd, &self.fac32[self.pad], &ldc, &info)
@@ -1149,7 +1145,7 @@ cdef class Stepper:
         cdef double target = lim * (1 - theta) / theta          # the increment that passes the test
         if dn <= target:
             return False
-        return log(target / dn) / log(theta) > 2 + self.refresh_iterates
+        return log(target / dn) / log(theta) > 2 + REFRESH_ITERATES
 
     cdef double _size(self, const double* du) noexcept nogil:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""
