@@ -26,9 +26,9 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_blas cimport sgemv, strsv
+from scipy.linalg.cython_blas cimport sgemm, ssyrk
 from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpotrf, dpotrs, dtbtrs,
-                                         dtrtrs, spbtrf, stbtrs)
+                                         dtrtrs, spotrf, stbtrs)
 
 import numpy as np
 
@@ -76,7 +76,8 @@ cdef double REFRESH_ITERATES = 6.0
 # Bandwidths up to which the banded factor's triangular solves are this file's loops, not LAPACK's
 # (bench_step: the strip's kd = 35 and the loaded plate's 59 faster here; 12 × 4's 83 slower).
 cdef int OWN_BAND = 64
-cdef int BLOCK = 64                  # columns of a wide band's blocks in the triangular solves (≤ OWN_BAND + 1)
+cdef enum:
+    BLOCK = 64      # columns of a wide band's blocks in its factorisation (≤ OWN_BAND + 1)
 cdef int ANDERSON = 5
 
 
@@ -100,6 +101,75 @@ cdef inline double _norm(const double* x, Py_ssize_t n) noexcept nogil:
     for i in range(n):
         s += x[i] * x[i]
     return sqrt(s)
+
+
+cdef void _inverse_transpose(const float* U, int ld, int n, double* X, float* L) noexcept nogil:
+    """L (n × n, column-major, leading dimension BLOCK) = U⁻ᵀ for the upper triangle U. Rows
+    of X = U⁻¹ (row-major, in double) from the last up, each taken out of the rows above it:
+    updates of whole rows, which vectorise (columns by back substitution ran at 0.2 GFlop/s).
+    Row k is copied out first: the compiler cannot know that it is not the row it updates."""
+    cdef Py_ssize_t i, j, k
+    cdef double c
+    cdef double row[BLOCK]
+    cdef double* xi
+    memset(X, 0, BLOCK * BLOCK * sizeof(double))
+    for k in range(n):
+        X[k * BLOCK + k] = 1.0
+    for k in range(n - 1, -1, -1):
+        c = 1.0 / U[k + k * ld]
+        xi = &X[k * BLOCK]
+        for j in range(k, n):
+            xi[j] *= c
+            row[j] = xi[j]
+        for i in range(k):
+            c = U[i + k * ld]
+            xi = &X[i * BLOCK]
+            for j in range(k, n):
+                xi[j] -= c * row[j]
+    for i in range(n * BLOCK):          # row i of U⁻¹ is column i of U⁻ᵀ
+        L[i] = <float> X[i]
+
+
+# The single-precision factor's triangular solves, a column at a time (U(i, j) at U[i + j·ld]).
+# Sixteen partial sums make the dot products vector instructions; OpenBLAS's sgemv and strsv by
+# blocks of 64 columns swept the factor at a third of this rate (bench/README.md).
+cdef void _forward32(const float* U, int ld, int n, int kd, float* x) noexcept nogil:
+    """x = U⁻ᵀ x."""
+    cdef Py_ssize_t i, j, i0, l
+    cdef const float* col
+    cdef float acc[16]
+    cdef float s
+    for j in range(n):
+        col = &U[j * ld]
+        i0 = j - kd if j > kd else 0
+        for l in range(16):
+            acc[l] = 0.0
+        i = i0
+        while i + 16 <= j:
+            for l in range(16):
+                acc[l] = acc[l] + col[i + l] * x[i + l]
+            i = i + 16
+        s = 0.0
+        while i < j:
+            s = s + col[i] * x[i]
+            i = i + 1
+        for l in range(16):
+            s = s + acc[l]
+        x[j] = (x[j] - s) / col[j]
+
+
+cdef void _backward32(const float* U, int ld, int n, int kd, float* x) noexcept nogil:
+    """x = U⁻¹ x."""
+    cdef Py_ssize_t i, j, i0
+    cdef const float* col
+    cdef float c
+    for j in range(n - 1, -1, -1):
+        col = &U[j * ld]
+        i0 = j - kd if j > kd else 0
+        c = x[j] / col[j]
+        x[j] = c
+        for i in range(i0, j):
+            x[i] = x[i] - col[i] * c
 
 
 cdef void* _kernel(capsule, str signature) except NULL:
@@ -129,6 +199,8 @@ cdef class Stepper:
     cdef const long[::1] perm
     cdef double[::1] S, fac, tmp
     cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
+    cdef float[::1] inv32, work32       # a block's inverse triangle and rows, while factorising
+    cdef double[::1] inv64
     cdef bint single
     cdef int[::1] ipiv
     cdef bint chol
@@ -260,6 +332,9 @@ cdef class Stepper:
         self.single = self.kind == 1 and self.kd > OWN_BAND
         self.fac32 = np.zeros(self.n * self.ldc if self.single else 1, dtype=np.float32)
         self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
+        self.inv32 = np.zeros(BLOCK * BLOCK if self.single else 1, dtype=np.float32)
+        self.inv64 = np.zeros(BLOCK * BLOCK if self.single else 1)
+        self.work32 = np.zeros(BLOCK * self.kd if self.single else 1, dtype=np.float32)
         self.saved = np.zeros(4 * self.N + self.m)
         nx = self.N + self.m
         self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
@@ -654,6 +729,21 @@ cdef class Stepper:
         return (np.array(self.S), np.array(self.W[:n * nw]).reshape(nw, n).T,
                 np.array(self.Cc[:nw * nw]).reshape(nw, nw).T)
 
+    def solve_newton(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double bp,
+                     double gp, const double[::1] b):
+        """x with A x = b for the Newton matrix A at (q, v, q̈, λ) (plate and border), through the
+        factor a step would use, for checks of the factorisations and solves."""
+        cdef double[::1] x = np.array(b, dtype=float)
+        cdef int failed
+        self.newton_matrix(q, v, acc, lam, bp, gp)
+        with nogil:
+            failed = self._factorize()
+        if failed:
+            raise np.linalg.LinAlgError(f"{self.storage} factorisation failed")
+        self.rotated = False
+        self._solve(&x[0])
+        return np.asarray(x)
+
     def plate_energies(self, const double[::1] u, const double[::1] v):
         """(kinetic, strain, external) energy of the plate at (u, v): ½ vᵀMv, Σ ∫∫ W, −Fᵀ(u − u0)."""
         cdef Py_ssize_t e, i, j
@@ -711,8 +801,8 @@ cdef class Stepper:
             else:
                 # Cholesky's band is stored compactly (kd + 1 rows a column, not the 3kd + 1 of
                 # the storage, which leaves room for LU): a third of the memory the solves sweep.
-                # On wide bands BLOCK − 1 zero rows above it let the blocked solves take each
-                # block's rows above it as one dense matrix.
+                # On wide bands BLOCK − 1 zero rows above it let the factorisation take each
+                # block's rows as one dense matrix.
                 # A wide band's factor is single precision: it is a preconditioner of Newton's
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
                 # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
@@ -721,7 +811,7 @@ cdef class Stepper:
                     for j in range(n):
                         for i in range(kd + 1):
                             self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
-                    spbtrf(&uplo, &n, &kd, &self.fac32[self.pad], &ldc, &info)
+                    info = self._band_cholesky32()
                 else:
                     for j in range(n):
                         memcpy(&self.fac[j * ldc], &self.S[kd + j * ldab], (kd + 1) * sizeof(double))
@@ -813,7 +903,7 @@ cdef class Stepper:
         if self.kind == 0:
             dtrtrs(&uplo, &trans, &diag, &n, &one, &self.fac[0], &n, b, &n, &info)
         elif self.single:
-            self._blocks(b, trans)
+            self._single_solve(b, trans)
         elif trans == b'T':
             self._band_forward(b)
         else:
@@ -857,37 +947,55 @@ cdef class Stepper:
             for i in range(i0, j):
                 b[i] = b[i] - col[i] * x
 
-    # A wide band's single-precision factor in blocks of BLOCK columns, through level-2 BLAS
-    # (LAPACK's stbsv takes a column at a time). U(i, j) is at fac32[pad + kd + i + j·(ldc − 1)],
-    # so a block is a dense matrix with leading dimension ldc − 1 (as in dpbtrf); with the
-    # pad's zeros above the band, block column J = [j0, j1) and the kd rows above it are one.
-    cdef void _blocks(self, double* b, char trans) noexcept nogil:
-        """b = U⁻ᵀ b (trans 'T': each block less its rows above, then its triangle) or U⁻¹ b
-        ('N': backwards, each block's triangle, then the rows above less its part)."""
-        cdef int n = self.n, kd = self.kd, ld = self.ldc - 1, one = 1, j0, nb, r0, m, i
-        cdef float minus = -1.0, plus = 1.0
+    # A wide band's single-precision factor. U(i, j) is at fac32[pad + kd + i + j·(ldc − 1)], so
+    # the band is a dense matrix with leading dimension ldc − 1 (as in dpbtrf) whose entries
+    # within pad + kd rows above the diagonal may be addressed: a block of BLOCK rows from
+    # its diagonal to kd columns beyond it is one dense matrix, the band's zeros included.
+    cdef int _band_cholesky32(self) noexcept nogil:
+        """The single-precision band factor in place, by blocks of BLOCK columns: each block's
+        triangle U₁₁ (spotrf), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-BLOCK update
+        A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (ssyrk). The pad rows make a block's rows one dense
+        matrix; the band's zeros in them stay zeros. U₁₂ is a product with U₁₁'s inverse
+        (sgemm), not strsm: OpenBLAS's strsm of 64 rows runs at a fifteenth of sgemm's rate,
+        and it was most of LAPACK's spbtrf here (bench/README.md). Returns LAPACK's info."""
+        cdef int n = self.n, kd = self.kd, ld = self.ldc - 1, j0, ib, w, j, info = 0, nbk = BLOCK
+        cdef float zero = 0.0, plus = 1.0, minus = -1.0
         cdef char up = b'U'
+        cdef char tr = b'T'
         cdef char nd = b'N'
-        cdef const float* U = &self.fac32[self.pad + kd]
+        cdef float* U = &self.fac32[self.pad + kd]
+        cdef float* inv = &self.inv32[0]
+        cdef float* work = &self.work32[0]
+        cdef float* A12
+        j0 = 0
+        while j0 < n:
+            ib = min(BLOCK, n - j0)
+            spotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
+            if info != 0:
+                return info + j0
+            w = min(kd, n - j0 - ib)
+            if w > 0:
+                _inverse_transpose(&U[j0 + j0 * ld], ld, ib, &self.inv64[0], inv)
+                A12 = &U[j0 + (j0 + ib) * ld]
+                for j in range(w):
+                    memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(float))
+                sgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
+                ssyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
+            j0 += ib
+        return 0
+
+    cdef void _single_solve(self, double* b, char trans) noexcept nogil:
+        """b = U⁻ᵀ b (trans 'T') or U⁻¹ b ('N') through the single-precision factor."""
+        cdef Py_ssize_t i
         cdef float* x = &self.tmp32[0]
-        for i in range(n):
+        cdef const float* U = &self.fac32[self.pad + self.kd]
+        for i in range(self.n):
             x[i] = <float> b[i]
-        j0 = 0 if trans == b'T' else ((n - 1) // BLOCK) * BLOCK
-        while 0 <= j0 < n:
-            nb = min(BLOCK, n - j0)
-            r0 = max(0, j0 - kd)
-            m = j0 - r0
-            if trans == b'T':
-                if m > 0:
-                    sgemv(&trans, &m, &nb, &minus, &U[r0 + j0 * ld], &ld, &x[r0], &one, &plus, &x[j0], &one)
-                strsv(&up, &trans, &nd, &nb, &U[j0 + j0 * ld], &ld, &x[j0], &one)
-                j0 += BLOCK
-            else:
-                strsv(&up, &trans, &nd, &nb, &U[j0 + j0 * ld], &ld, &x[j0], &one)
-                if m > 0:
-                    sgemv(&trans, &m, &nb, &minus, &U[r0 + j0 * ld], &ld, &x[j0], &one, &plus, &x[r0], &one)
-                j0 -= BLOCK
-        for i in range(n):
+        if trans == b'T':
+            _forward32(U, self.ldc - 1, self.n, self.kd, x)
+        else:
+            _backward32(U, self.ldc - 1, self.n, self.kd, x)
+        for i in range(self.n):
             b[i] = x[i]
 
     cdef void _solve_half(self, double* x) noexcept nogil:

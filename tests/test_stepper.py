@@ -71,8 +71,8 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
 def test_every_storage_gives_the_same_steps(storage, n2, body, newton):
     # (modified: the turned, accelerated matrix through the half border (dense, banded) and
     # through A⁻¹W with CHOLMOD (sparse) takes the same iterates; a 4 × 2 plate's band, 59,
-    # is solved by the stepper's own loops, a 4 × 6 plate's, 95, in single precision in
-    # blocks through BLAS, with the body's border or without)
+    # is solved by the stepper's own loops, a 4 × 6 plate's, 95, in single precision, with
+    # the body's border or without)
     system = mechanism("fixed", n2=n2) if body else plate("quadratic", n2=n2)
     runs, iterations = {}, {}
     for kind in ("dense", storage):
@@ -90,6 +90,33 @@ def test_every_storage_gives_the_same_steps(storage, n2, body, newton):
         # solution; and as good a matrix (a wrong solve would cost iterates, not accuracy).
         assert np.abs(runs[storage] - runs["dense"]).max() < 20 * 1e-8 * system.length
         assert abs(iterations[storage] - iterations["dense"]) <= 0.05 * iterations["dense"]
+
+
+@pytest.mark.parametrize("n1,n2,body", [(4, 6, False), (4, 6, True), (16, 8, False)])
+def test_the_single_precision_band_factor_solves_newton_systems(n1, n2, body):
+    # Bands of 107 and 131 are factorised in single precision by blocks of 64 columns (each
+    # block's triangle, the rows right of it through its inverse, the update of the next kd
+    # columns) and solved a column at a time. A Newton system of a falling plate (after ten
+    # steps), with the body's border or without, against a dense double solve: single
+    # precision's error (measured 4e-7 to 6e-7 of |x|), not double's (the path taken), and
+    # not a block's mistake, which would be of the order of x.
+    system = mechanism("fixed", n2=n2) if body else plate("quadratic", n1=n1, n2=n2)
+    integ = Integrator(system, 2e-3, 0.8)
+    s = integ.initial_state()
+    with single_thread_blas():
+        for _ in range(10):
+            s = integ.advance(s, 2e-3)
+    bp, gp = (1 - integ.am) / (integ.beta * 4e-6 * (1 - integ.af)), integ.gamma / (integ.beta * 2e-3)
+    layout = system.step_layout(storage="banded")
+    assert layout["storage"].kd > 64
+    st = Stepper(layout)
+    S, W, C = st.newton_matrix(s.u, s.v, s.acc, s.lam, bp, gp)
+    A = layout["storage"].to_dense(S)
+    A = np.block([[A, W], [W.T, C]]) if W.size else A
+    b = rng.standard_normal(A.shape[0])
+    ref = np.linalg.solve(A, b)
+    error = np.abs(st.solve_newton(s.u, s.v, s.acc, s.lam, bp, gp, b) - ref).max() / np.abs(ref).max()
+    assert 1e-8 < error < 1e-5
 
 
 def tip_history(system, steps, dt, layout=None, **kw):
