@@ -330,6 +330,21 @@ class VTKSeries:
 MAX_CURVES = 10      # output points drawn in a run's figures
 FLUSH_EVERY_S = 0.25  # s of wall time a recorded row may wait in the files' buffers
 MAX_SAMPLES = 5000   # times drawn per curve (evenly thinned beyond, the last kept)
+ENERGIES = ("kinetic", "strain", "external", "dissipated", "total")     # energies.csv's columns
+
+
+class _Rows:
+    """A CSV's rows: t, then n numbers, as csv.writer writes them ("\r\n" ends), through one
+    %-format a row: a row's list comprehensions and writerow were a fifth of a small plate's
+    step."""
+
+    def __init__(self, fh, n):
+        self.fh, self.n, self.format = fh, n, "%.9g" + ",%.12g" * n + "\r\n"
+
+    def write(self, t, values):
+        if len(values) != self.n:
+            raise ValueError(f"{self.fh.name}: a row of {len(values)} values, its header has {self.n}")
+        self.fh.write(self.format % (t, *values))
 
 
 class Recorder:
@@ -354,8 +369,7 @@ class Recorder:
         self._pf, self._points = self._open("points.csv",
                                             ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
                                                                    for c in "xyz"], append)
-        self._ef, self._energies = self._open("energies.csv", ["t", "kinetic", "strain", "external",
-                                                               "dissipated", "total"], append)
+        self._ef, self._energies = self._open("energies.csv", ["t", *ENERGIES], append)
         self.vtk = VTKSeries(self.out, model) if vtk_every else None
         self.fields = tuple(fields)
         if self.fields:
@@ -375,10 +389,10 @@ class Recorder:
         # (a large buffer: between flushes the OS sees no half rows, which a kill would leave)
         fh = open(self.out / name, "a" if append else "w", newline="", buffering=1 << 20)  # noqa: SIM115
         self._files.append(fh)
-        writer = csv.writer(fh)
         if not append:
-            writer.writerow(header)
-        return fh, writer
+            csv.writer(fh).writerow(header)
+        return fh, _Rows(fh, len(header) - 1)
+
 
     @property
     def rows(self):
@@ -392,18 +406,16 @@ class Recorder:
         pos = self._positions(x)
         self.times.append(t)
         self.positions.append(pos)
-        self._points.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in pos.ravel()])
-        self._energies.writerow([f"{t:.9g}"] + [f"{energies[k]:.12g}" for k in
-                                                ("kinetic", "strain", "external", "dissipated", "total")])
+        self._points.write(t, pos.ravel().tolist())
+        self._energies.write(t, [energies[k] for k in ENERGIES])
         if self._bodies:
-            positions = self.model.body_positions(u).ravel()
-            self._body_rows.writerow([f"{t:.9g}"] + [f"{v:.12g}" for v in positions])
+            self._body_rows.write(t, self.model.body_positions(u).ravel().tolist())
         if self.fields:
             if v is None and "velocity" in self.fields:
                 raise ValueError("the velocity field needs the velocities: record(..., v=...)")
             values = self._sampler.evaluate(x, None if v is None else velocity_of(self.model, v))
             row = np.column_stack([values[f].reshape(len(self.points), -1) for f in self.fields])
-            self._field_rows.writerow([f"{t:.9g}"] + [f"{val:.12g}" for val in row.ravel()])
+            self._field_rows.write(t, row.ravel().tolist())
         if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
             self.flush()
         if self.vtk and step % self.vtk_every == 0:
