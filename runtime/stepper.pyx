@@ -26,9 +26,9 @@ from cython.parallel cimport prange
 from libc.math cimport INFINITY, fabs, isfinite, log, sqrt
 from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
-from scipy.linalg.cython_blas cimport sgemm, ssyrk
-from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpbtrf, dpotrf, dpotrs, dtbtrs,
-                                         dtrtrs, spotrf, stbtrs)
+from scipy.linalg.cython_blas cimport dgemm, dsyrk, sgemm, ssyrk
+from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpotrf, dpotrs,
+                                         dtrtrs, spotrf)
 
 import numpy as np
 
@@ -78,6 +78,9 @@ cdef double REFRESH_ITERATES = 6.0
 cdef int OWN_BAND = 64
 cdef enum:
     BLOCK = 64      # columns of a wide band's blocks in its factorisation (≤ OWN_BAND + 1)
+# and of a narrow band's (double precision; its pad of NARROW_BLOCK − 1 zero rows costs its
+# solves nothing, they skip it)
+cdef int NARROW_BLOCK = 32
 cdef int ANDERSON = 5
 
 
@@ -103,7 +106,12 @@ cdef inline double _norm(const double* x, Py_ssize_t n) noexcept nogil:
     return sqrt(s)
 
 
-cdef void _inverse_transpose(const float* U, int ld, int n, double* X, float* L) noexcept nogil:
+ctypedef fused real:
+    float
+    double
+
+
+cdef void _inverse_transpose(const real* U, int ld, int n, double* X, real* L) noexcept nogil:
     """L (n × n, column-major, leading dimension BLOCK) = U⁻ᵀ for the upper triangle U. Rows
     of X = U⁻¹ (row-major, in double) from the last up, each taken out of the rows above it:
     updates of whole rows, which vectorise (columns by back substitution ran at 0.2 GFlop/s).
@@ -127,7 +135,47 @@ cdef void _inverse_transpose(const float* U, int ld, int n, double* X, float* L)
             for j in range(k, n):
                 xi[j] -= c * row[j]
     for i in range(n * BLOCK):          # row i of U⁻¹ is column i of U⁻ᵀ
-        L[i] = <float> X[i]
+        L[i] = <real> X[i]
+
+
+cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, real* inv,
+                        real* work) noexcept nogil:
+    """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
+    U₁₁ (potrf), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-`block` update A₂₂ −= U₁₂ᵀU₁₂
+    of the next kd columns (syrk). U(i, j) is at U[i + j·ld], and at least block − 1 zero rows
+    lie above the band (the pad), so that a block's rows are one dense matrix; the band's zeros
+    in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
+    of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
+    which goes by blocks of 32 through a work array (bench/README.md). Returns LAPACK's info."""
+    cdef int j0, ib, w, j, info = 0, nbk = BLOCK
+    cdef real zero = 0.0, plus = 1.0, minus = -1.0
+    cdef char up = b'U'
+    cdef char tr = b'T'
+    cdef char nd = b'N'
+    cdef real* A12
+    j0 = 0
+    while j0 < n:
+        ib = min(block, n - j0)
+        if real is float:
+            spotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
+        else:
+            dpotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
+        if info != 0:
+            return info + j0
+        w = min(kd, n - j0 - ib)
+        if w > 0:
+            _inverse_transpose(&U[j0 + j0 * ld], ld, ib, X, inv)
+            A12 = &U[j0 + (j0 + ib) * ld]
+            for j in range(w):
+                memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(real))
+            if real is float:
+                sgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
+                ssyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
+            else:
+                dgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
+                dsyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
+        j0 += ib
+    return 0
 
 
 # The single-precision factor's triangular solves, a column at a time (U(i, j) at U[i + j·ld]).
@@ -199,8 +247,9 @@ cdef class Stepper:
     cdef const long[::1] perm
     cdef double[::1] S, fac, tmp
     cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
+    cdef double[::1] fac64              # a narrow band's, in double (fac: LU's and the dense factors)
     cdef float[::1] inv32, work32       # a block's inverse triangle and rows, while factorising
-    cdef double[::1] inv64
+    cdef double[::1] inv64, inv_d, work_d
     cdef bint single
     cdef int[::1] ipiv
     cdef bint chol
@@ -285,7 +334,7 @@ cdef class Stepper:
         self.kmap, self.kd = st.positions, st.kd
         self.perm = st.perm
         self.ldab = 3 * st.kd + 1
-        self.pad = BLOCK - 1 if st.kd > OWN_BAND else 0
+        self.pad = (BLOCK if st.kd > OWN_BAND else NARROW_BLOCK) - 1
         self.ldc = st.kd + 1 + self.pad
         self.S = np.zeros(st.size)
         self.fac = np.zeros(st.size if self.kind != 2 else 1)
@@ -331,10 +380,14 @@ cdef class Stepper:
         self.tmp = np.zeros(self.n * max(1, self.nw))      # band-order copies of nw columns at most
         self.single = self.kind == 1 and self.kd > OWN_BAND
         self.fac32 = np.zeros(self.n * self.ldc if self.single else 1, dtype=np.float32)
+        self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
         self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
+        band = self.kind == 1
+        self.inv64 = np.zeros(BLOCK * BLOCK if band else 1)
         self.inv32 = np.zeros(BLOCK * BLOCK if self.single else 1, dtype=np.float32)
-        self.inv64 = np.zeros(BLOCK * BLOCK if self.single else 1)
         self.work32 = np.zeros(BLOCK * self.kd if self.single else 1, dtype=np.float32)
+        self.inv_d = np.zeros(BLOCK * BLOCK if band and not self.single else 1)
+        self.work_d = np.zeros(BLOCK * self.kd if band and not self.single else 1)
         self.saved = np.zeros(4 * self.N + self.m)
         nx = self.N + self.m
         self.dY, self.dF = np.zeros((ANDERSON, nx)), np.zeros((ANDERSON, nx))
@@ -811,11 +864,13 @@ cdef class Stepper:
                     for j in range(n):
                         for i in range(kd + 1):
                             self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
-                    info = self._band_cholesky32()
-                else:
+                    info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
+                                          &self.inv64[0], &self.inv32[0], &self.work32[0])
+                else:                   # (likewise, in double)
                     for j in range(n):
-                        memcpy(&self.fac[j * ldc], &self.S[kd + j * ldab], (kd + 1) * sizeof(double))
-                    dpbtrf(&uplo, &n, &kd, &self.fac[0], &ldc, &info)
+                        memcpy(&self.fac64[self.pad + j * ldc], &self.S[kd + j * ldab], (kd + 1) * sizeof(double))
+                    info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
+                                          &self.inv64[0], &self.inv_d[0], &self.work_d[0])
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
@@ -852,7 +907,7 @@ cdef class Stepper:
         """With A = UᵀU: Z = U⁻ᵀW into Y and Σ = C − ZᵀZ. The border's plate rows are one joint
         element's, at the end of the band's order, so Z is zero above their first row r0 and the
         forward substitution runs over the last rows only (A⁻¹W would cost two full solves a column)."""
-        cdef int n = self.n, nw = self.nw, kd = self.kd, ldc = self.ldc, info = 0, nn, kdd
+        cdef int n = self.n, nw = self.nw, kd = self.kd, ldc = self.ldc, info = 0, nn
         cdef char uplo = b'U'
         cdef char trans = b'T'
         cdef char diag = b'N'
@@ -874,20 +929,16 @@ cdef class Stepper:
             if self.kind == 0:
                 dtrtrs(&uplo, &trans, &diag, &nn, &nw, &self.fac[self.r0 + self.r0 * n], &n, &self.Y[self.r0], &n,
                        &info)
-            elif self.single:
-                kdd = min(kd, nn - 1)
+            elif self.single:               # (U's rows and columns from r0 on: a band like U)
                 for i in range(nw):
                     for p in range(nn):
-                        self.tmp32[i * nn + p] = <float> self.Y[i * n + self.r0 + p]
-                stbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac32[self.pad + (kd - kdd) + self.r0 * ldc],
-                       &ldc, &self.tmp32[0], &nn, &info)
-                for i in range(nw):
+                        self.tmp32[p] = <float> self.Y[i * n + self.r0 + p]
+                    _forward32(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0])
                     for p in range(nn):
-                        self.Y[i * n + self.r0 + p] = self.tmp32[i * nn + p]
+                        self.Y[i * n + self.r0 + p] = self.tmp32[p]
             else:
-                kdd = min(kd, nn - 1)
-                dtbtrs(&uplo, &trans, &diag, &nn, &kdd, &nw, &self.fac[(kd - kdd) + self.r0 * ldc], &ldc,
-                       &self.Y[self.r0], &n, &info)
+                for i in range(nw):
+                    self._band_forward(&self.Y[i * n], self.r0)
         for j in range(nw):
             for i in range(nw):
                 c = 0.0
@@ -905,7 +956,7 @@ cdef class Stepper:
         elif self.single:
             self._single_solve(b, trans)
         elif trans == b'T':
-            self._band_forward(b)
+            self._band_forward(b, 0)
         else:
             self._band_backward(b)
 
@@ -913,26 +964,31 @@ cdef class Stepper:
     # calls a BLAS dot or axpy per column, and on a band of a few dozen that call costs more
     # than its arithmetic (a tenth of the strip's run under perf); on wide bands the BLAS
     # kernels are faster. Both sweep the columns of U, stored contiguously.
-    cdef void _band_forward(self, double* b) noexcept nogil:
-        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac[pad + kd + i − j + j·ldc])."""
-        cdef int n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0
+    cdef void _band_forward(self, double* b, int start) noexcept nogil:
+        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac64[pad + kd + i − j + j·ldc]),
+        b being zero above row `start`. Eight partial sums: the compiler makes them vector
+        instructions (a single running sum is a chain of dependent additions)."""
+        cdef Py_ssize_t n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0, l
         cdef const double* col
-        cdef double s0, s1, s2, s3
-        for j in range(n):
-            col = &self.fac[self.pad + kd - j + j * ldc]     # col[i] = U(i, j)
-            i0 = j - kd if j > kd else 0
-            s0 = s1 = s2 = s3 = 0.0                      # four sums: one is a chain of dependent adds
+        cdef double acc[8]
+        cdef double s
+        for j in range(start, n):
+            col = &self.fac64[self.pad + kd - j + j * ldc]     # col[i] = U(i, j)
+            i0 = max(j - kd, start)
+            for l in range(8):
+                acc[l] = 0.0
             i = i0
-            while i + 4 <= j:
-                s0 = s0 + col[i] * b[i]
-                s1 = s1 + col[i + 1] * b[i + 1]
-                s2 = s2 + col[i + 2] * b[i + 2]
-                s3 = s3 + col[i + 3] * b[i + 3]
-                i = i + 4
+            while i + 8 <= j:
+                for l in range(8):
+                    acc[l] = acc[l] + col[i + l] * b[i + l]
+                i = i + 8
+            s = 0.0
             while i < j:
-                s0 = s0 + col[i] * b[i]
+                s = s + col[i] * b[i]
                 i = i + 1
-            b[j] = (b[j] - ((s0 + s1) + (s2 + s3))) / col[j]
+            for l in range(8):
+                s = s + acc[l]
+            b[j] = (b[j] - s) / col[j]
 
     cdef void _band_backward(self, double* b) noexcept nogil:
         """b = U⁻¹ b for the banded Cholesky factor."""
@@ -940,7 +996,7 @@ cdef class Stepper:
         cdef const double* col
         cdef double x
         for j in range(n - 1, -1, -1):
-            col = &self.fac[self.pad + kd - j + j * ldc]
+            col = &self.fac64[self.pad + kd - j + j * ldc]
             i0 = j - kd if j > kd else 0
             x = b[j] / col[j]
             b[j] = x
@@ -951,39 +1007,6 @@ cdef class Stepper:
     # the band is a dense matrix with leading dimension ldc − 1 (as in dpbtrf) whose entries
     # within pad + kd rows above the diagonal may be addressed: a block of BLOCK rows from
     # its diagonal to kd columns beyond it is one dense matrix, the band's zeros included.
-    cdef int _band_cholesky32(self) noexcept nogil:
-        """The single-precision band factor in place, by blocks of BLOCK columns: each block's
-        triangle U₁₁ (spotrf), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-BLOCK update
-        A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (ssyrk). The pad rows make a block's rows one dense
-        matrix; the band's zeros in them stay zeros. U₁₂ is a product with U₁₁'s inverse
-        (sgemm), not strsm: OpenBLAS's strsm of 64 rows runs at a fifteenth of sgemm's rate,
-        and it was most of LAPACK's spbtrf here (bench/README.md). Returns LAPACK's info."""
-        cdef int n = self.n, kd = self.kd, ld = self.ldc - 1, j0, ib, w, j, info = 0, nbk = BLOCK
-        cdef float zero = 0.0, plus = 1.0, minus = -1.0
-        cdef char up = b'U'
-        cdef char tr = b'T'
-        cdef char nd = b'N'
-        cdef float* U = &self.fac32[self.pad + kd]
-        cdef float* inv = &self.inv32[0]
-        cdef float* work = &self.work32[0]
-        cdef float* A12
-        j0 = 0
-        while j0 < n:
-            ib = min(BLOCK, n - j0)
-            spotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
-            if info != 0:
-                return info + j0
-            w = min(kd, n - j0 - ib)
-            if w > 0:
-                _inverse_transpose(&U[j0 + j0 * ld], ld, ib, &self.inv64[0], inv)
-                A12 = &U[j0 + (j0 + ib) * ld]
-                for j in range(w):
-                    memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(float))
-                sgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
-                ssyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
-            j0 += ib
-        return 0
-
     cdef void _single_solve(self, double* b, char trans) noexcept nogil:
         """b = U⁻ᵀ b (trans 'T') or U⁻¹ b ('N') through the single-precision factor."""
         cdef Py_ssize_t i

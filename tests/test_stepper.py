@@ -92,31 +92,59 @@ def test_every_storage_gives_the_same_steps(storage, n2, body, newton):
         assert abs(iterations[storage] - iterations["dense"]) <= 0.05 * iterations["dense"]
 
 
-@pytest.mark.parametrize("n1,n2,body", [(4, 6, False), (4, 6, True), (16, 8, False)])
-def test_the_single_precision_band_factor_solves_newton_systems(n1, n2, body):
-    # Bands of 107 and 131 are factorised in single precision by blocks of 64 columns (each
-    # block's triangle, the rows right of it through its inverse, the update of the next kd
-    # columns) and solved a column at a time. A Newton system of a falling plate (after ten
-    # steps), with the body's border or without, against a dense double solve: single
-    # precision's error (measured 4e-7 to 6e-7 of |x|), not double's (the path taken), and
-    # not a block's mistake, which would be of the order of x.
-    system = mechanism("fixed", n2=n2) if body else plate("quadratic", n1=n1, n2=n2)
+def falling(system, steps=10):
+    """(state after `steps` steps of 2 ms from rest, bp, gp): a Newton matrix as a step has it."""
     integ = Integrator(system, 2e-3, 0.8)
     s = integ.initial_state()
     with single_thread_blas():
-        for _ in range(10):
+        for _ in range(steps):
             s = integ.advance(s, 2e-3)
     bp, gp = (1 - integ.am) / (integ.beta * 4e-6 * (1 - integ.af)), integ.gamma / (integ.beta * 2e-3)
-    layout = system.step_layout(storage="banded")
-    assert layout["storage"].kd > 64
-    st = Stepper(layout)
-    S, W, C = st.newton_matrix(s.u, s.v, s.acc, s.lam, bp, gp)
-    A = layout["storage"].to_dense(S)
-    A = np.block([[A, W], [W.T, C]]) if W.size else A
+    return (s.u, s.v, s.acc, s.lam), bp, gp
+
+
+def newton_solve_error(system, st, layout, state, bp, gp):
+    """max |x − x_ref| / max |x_ref| of the stepper's solution of a Newton system against a
+    dense double solve, and the plate block's least eigenvalue."""
+    S, W, C = st.newton_matrix(*state, bp, gp)
+    plate_block = layout["storage"].to_dense(S)
+    A = np.block([[plate_block, W], [W.T, C]]) if W.size else plate_block
     b = rng.standard_normal(A.shape[0])
     ref = np.linalg.solve(A, b)
-    error = np.abs(st.solve_newton(s.u, s.v, s.acc, s.lam, bp, gp, b) - ref).max() / np.abs(ref).max()
-    assert 1e-8 < error < 1e-5
+    error = np.abs(st.solve_newton(*state, bp, gp, b) - ref).max() / np.abs(ref).max()
+    return error, np.linalg.eigvalsh(plate_block).min()
+
+
+@pytest.mark.parametrize("n1,n2,body", [(4, 2, False), (4, 2, True), (4, 6, False), (4, 6, True), (16, 8, False)])
+def test_the_band_factors_solve_newton_systems(n1, n2, body):
+    # Bands are factorised by blocks (each block's triangle, the rows right of it through its
+    # inverse, the update of the next kd columns): 59 wide by 32 columns in double precision,
+    # 107 and 131 by 64 in single precision. A Newton system of a falling plate (after ten
+    # steps), with the body's border or without, against a dense double solve: double's
+    # round-off (measured below 1e-12 of |x|) or single's (4e-7 to 6e-7), not a block's
+    # mistake, which would be of the order of x.
+    system = mechanism("fixed", n2=n2) if body else plate("quadratic", n1=n1, n2=n2)
+    layout = system.step_layout(storage="banded")
+    single = layout["storage"].kd > 64
+    st = Stepper(layout)
+    error, least = newton_solve_error(system, st, layout, *falling(system))
+    assert least > 0
+    assert (1e-8 < error < 1e-5) if single else error < 1e-10
+
+
+@pytest.mark.parametrize("n2", [2, 6])
+def test_an_indefinite_band_falls_back_to_lu_and_cholesky_comes_back(n2):
+    # A random state's Newton matrix is indefinite: Cholesky fails and the band's LU (double)
+    # solves it; the falling plate's matrix after it is positive definite, and Cholesky solves
+    # it again (its blocks read the zero rows above the band, which LU's storage does not hold).
+    system = plate("quadratic", n2=n2)
+    layout = system.step_layout(storage="banded")
+    st = Stepper(layout)
+    q, v, acc, lam = random_state(system)
+    error, least = newton_solve_error(system, st, layout, (q, v, acc, lam), 3.1e5, 1.2e3)
+    assert least < 0 and error < 1e-9
+    error, least = newton_solve_error(system, st, layout, *falling(system))
+    assert least > 0 and error < (1e-5 if layout["storage"].kd > 64 else 1e-10)
 
 
 def tip_history(system, steps, dt, layout=None, **kw):
