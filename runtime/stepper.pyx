@@ -28,7 +28,7 @@ from libc.string cimport memcpy, memset
 from posix.time cimport CLOCK_MONOTONIC, clock_gettime, timespec
 from scipy.linalg.cython_blas cimport dgemm, dsyrk, sgemm, ssyrk
 from scipy.linalg.cython_lapack cimport (dgbtrf, dgbtrs, dgetrf, dgetrs, dpotrf, dpotrs,
-                                         dtrtrs, spotrf)
+                                         dtrtrs)
 
 import numpy as np
 
@@ -111,43 +111,70 @@ ctypedef fused real:
     double
 
 
-cdef void _inverse_transpose(const real* U, int ld, int n, double* X, real* L) noexcept nogil:
-    """L (n × n, column-major, leading dimension BLOCK) = U⁻ᵀ for the upper triangle U. Rows
-    of X = U⁻¹ (row-major, in double) from the last up, each taken out of the rows above it:
-    updates of whole rows, which vectorise (columns by back substitution ran at 0.2 GFlop/s).
-    Row k is copied out first: the compiler cannot know that it is not the row it updates."""
+cdef int _factor_block(real* A, int ld, int n, double* X, double* row, real* L) noexcept nogil:
+    """The Cholesky factor U of the n × n upper triangle A (A = UᵀU) in place, and L = U⁻ᵀ
+    (column-major, leading dimension BLOCK), both worked out in double in X (2·BLOCK² values).
+    Whole rows are updated at a time, which vectorises: LAPACK's potrf of 32 or 64 columns ran
+    at 0.5 GFlop/s, and a product with U⁻ᵀ replaces trsm (see _band_cholesky). Row k is copied
+    to `row` first: the compiler cannot know that it is not the row it updates. Returns
+    LAPACK's info (k + 1 where the k-th pivot is not positive)."""
     cdef Py_ssize_t i, j, k
     cdef double c
-    cdef double row[BLOCK]
     cdef double* xi
-    memset(X, 0, BLOCK * BLOCK * sizeof(double))
-    for k in range(n):
-        X[k * BLOCK + k] = 1.0
-    for k in range(n - 1, -1, -1):
-        c = 1.0 / U[k + k * ld]
+    cdef double* Y = &X[BLOCK * BLOCK]
+    for i in range(n):
+        for j in range(i, n):
+            X[i * BLOCK + j] = A[i + j * ld]
+    for k in range(n):                  # U, row by row
+        c = X[k * BLOCK + k]
+        if not c > 0.0:
+            return k + 1
+        c = sqrt(c)
+        X[k * BLOCK + k] = c
+        c = 1.0 / c
         xi = &X[k * BLOCK]
-        for j in range(k, n):
+        for j in range(k + 1, n):
             xi[j] *= c
             row[j] = xi[j]
-        for i in range(k):
-            c = U[i + k * ld]
+        for i in range(k + 1, n):
+            c = row[i]
             xi = &X[i * BLOCK]
-            for j in range(k, n):
+            for j in range(i, n):
                 xi[j] -= c * row[j]
-    for i in range(n * BLOCK):          # row i of U⁻¹ is column i of U⁻ᵀ
-        L[i] = <real> X[i]
+    for i in range(n):
+        for j in range(i, n):
+            A[i + j * ld] = <real> X[i * BLOCK + j]
+    # Row k of Y = U⁻¹ (row-major, after U in X) is (e_k − Σ_{m>k} U_km Y_m) / U_kk, from the
+    # last row up; L's column k is Y's row k.
+    for k in range(n - 1, -1, -1):
+        xi = &Y[k * BLOCK]
+        for j in range(k, n):
+            xi[j] = 0.0
+        xi[k] = 1.0
+        for i in range(k + 1, n):
+            c = -X[k * BLOCK + i]
+            for j in range(i, n):
+                xi[j] += c * Y[i * BLOCK + j]
+        c = 1.0 / X[k * BLOCK + k]
+        for j in range(k, n):
+            xi[j] *= c
+    for k in range(n):
+        for j in range(n):
+            L[j + k * BLOCK] = <real> Y[k * BLOCK + j] if j >= k else 0.0
+    return 0
 
 
 cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, real* inv,
                         real* work) noexcept nogil:
     """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
-    U₁₁ (potrf), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-`block` update A₂₂ −= U₁₂ᵀU₁₂
+    U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-`block` update A₂₂ −= U₁₂ᵀU₁₂
     of the next kd columns (syrk). U(i, j) is at U[i + j·ld], and at least block − 1 zero rows
     lie above the band (the pad), so that a block's rows are one dense matrix; the band's zeros
     in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
     of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
     which goes by blocks of 32 through a work array (bench/README.md). Returns LAPACK's info."""
     cdef int j0, ib, w, j, info = 0, nbk = BLOCK
+    cdef double row[BLOCK]
     cdef real zero = 0.0, plus = 1.0, minus = -1.0
     cdef char up = b'U'
     cdef char tr = b'T'
@@ -156,15 +183,11 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
     j0 = 0
     while j0 < n:
         ib = min(block, n - j0)
-        if real is float:
-            spotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
-        else:
-            dpotrf(&up, &ib, &U[j0 + j0 * ld], &ld, &info)
+        info = _factor_block(&U[j0 + j0 * ld], ld, ib, X, row, inv)
         if info != 0:
             return info + j0
         w = min(kd, n - j0 - ib)
         if w > 0:
-            _inverse_transpose(&U[j0 + j0 * ld], ld, ib, X, inv)
             A12 = &U[j0 + (j0 + ib) * ld]
             for j in range(w):
                 memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(real))
@@ -383,7 +406,7 @@ cdef class Stepper:
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
         self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
         band = self.kind == 1
-        self.inv64 = np.zeros(BLOCK * BLOCK if band else 1)
+        self.inv64 = np.zeros(2 * BLOCK * BLOCK if band else 1)
         self.inv32 = np.zeros(BLOCK * BLOCK if self.single else 1, dtype=np.float32)
         self.work32 = np.zeros(BLOCK * self.kd if self.single else 1, dtype=np.float32)
         self.inv_d = np.zeros(BLOCK * BLOCK if band and not self.single else 1)
