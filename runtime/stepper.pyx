@@ -73,8 +73,7 @@ cdef double THETA_MIN = 0.3
 # and solve): 6–8 from 6 × 2 to 64 × 32 (bench/bench_step.py). A constant, not a clock, so
 # that a run's iterates do not depend on the machine's load.
 cdef double REFRESH_ITERATES = 6.0
-# Bandwidths up to which the banded factor's triangular solves are this file's loops, not LAPACK's
-# (bench_step: the strip's kd = 35 and the loaded plate's 59 faster here; 12 × 4's 83 slower).
+# Bandwidths up to which the band's Cholesky factor is double precision (single beyond).
 cdef int OWN_BAND = 64
 cdef enum:
     BLOCK = 64      # columns of a wide band's blocks in its factorisation (≤ OWN_BAND + 1)
@@ -167,8 +166,8 @@ cdef int _factor_block(real* A, int ld, int n, double* X, double* row, real* L) 
 cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, real* inv,
                         real* work) noexcept nogil:
     """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
-    U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the rank-`block` update A₂₂ −= U₁₂ᵀU₁₂
-    of the next kd columns (syrk). U(i, j) is at U[i + j·ld], and at least block − 1 zero rows
+    U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the
+    rank-`block` update A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (syrk). U(i, j) is at U[i + j·ld], and at least block − 1 zero rows
     lie above the band (the pad), so that a block's rows are one dense matrix; the band's zeros
     in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
     of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
@@ -877,8 +876,8 @@ cdef class Stepper:
             else:
                 # Cholesky's band is stored compactly (kd + 1 rows a column, not the 3kd + 1 of
                 # the storage, which leaves room for LU): a third of the memory the solves sweep.
-                # On wide bands BLOCK − 1 zero rows above it let the factorisation take each
-                # block's rows as one dense matrix.
+                # BLOCK − 1 zero rows above it (NARROW_BLOCK − 1 on narrow bands) let the
+                # factorisation take each block's rows as one dense matrix.
                 # A wide band's factor is single precision: it is a preconditioner of Newton's
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
                 # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
@@ -983,10 +982,10 @@ cdef class Stepper:
         else:
             self._band_backward(b)
 
-    # The band's triangular solves written out, for bands up to OWN_BAND: LAPACK's (dtbsv)
+    # The double band's triangular solves written out (bands up to OWN_BAND): LAPACK's (dtbsv)
     # calls a BLAS dot or axpy per column, and on a band of a few dozen that call costs more
-    # than its arithmetic (a tenth of the strip's run under perf); on wide bands the BLAS
-    # kernels are faster. Both sweep the columns of U, stored contiguously.
+    # than its arithmetic (a tenth of the strip's run under perf). Both sweep the columns of
+    # U, stored contiguously.
     cdef void _band_forward(self, double* b, int start) noexcept nogil:
         """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac64[pad + kd + i − j + j·ldc]),
         b being zero above row `start`. Eight partial sums: the compiler makes them vector
