@@ -167,9 +167,9 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
                         real* work) noexcept nogil:
     """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
     U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the
-    rank-`block` update A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (syrk). U(i, j) is at U[i + j·ld], and at least block − 1 zero rows
-    lie above the band (the pad), so that a block's rows are one dense matrix; the band's zeros
-    in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
+    rank-`block` update A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (syrk). U(i, j) is at
+    U[i + j·ld], and at least block − 1 zero rows lie above the band (the pad), so that a
+    block's rows are one dense matrix; the band's zeros in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
     of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
     which goes by blocks of 32 through a work array (bench/README.md). Returns LAPACK's info."""
     cdef int j0, ib, w, j, info = 0, nbk = BLOCK
@@ -200,18 +200,22 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
     return 0
 
 
-# The single-precision factor's triangular solves, a column at a time (U(i, j) at U[i + j·ld]).
-# Sixteen partial sums make the dot products vector instructions; OpenBLAS's sgemv and strsv by
-# blocks of 64 columns swept the factor at a third of this rate (bench/README.md).
-cdef void _forward32(const float* U, int ld, int n, int kd, float* x) noexcept nogil:
-    """x = U⁻ᵀ x."""
+# The band factor's triangular solves, a column at a time (U(i, j) at U[i + j·ld]), in either
+# precision. LAPACK's ?tbsv calls a BLAS dot or axpy per column (on a band of a few dozen that
+# call cost more than its arithmetic: a tenth of the strip's run under perf), and OpenBLAS's
+# sgemv and strsv by blocks of 64 columns swept a wide factor at a third of this rate
+# (bench/README.md). Sixteen partial sums make the dot products vector instructions (a single
+# running sum is a chain of dependent additions).
+cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x,
+                   Py_ssize_t start) noexcept nogil:
+    """x = U⁻ᵀ x, x being zero above row `start`."""
     cdef Py_ssize_t i, j, i0, l
-    cdef const float* col
-    cdef float acc[16]
-    cdef float s
-    for j in range(n):
+    cdef const real* col
+    cdef real acc[16]
+    cdef real s
+    for j in range(start, n):
         col = &U[j * ld]
-        i0 = j - kd if j > kd else 0
+        i0 = max(j - kd, start)
         for l in range(16):
             acc[l] = 0.0
         i = i0
@@ -228,11 +232,11 @@ cdef void _forward32(const float* U, int ld, int n, int kd, float* x) noexcept n
         x[j] = (x[j] - s) / col[j]
 
 
-cdef void _backward32(const float* U, int ld, int n, int kd, float* x) noexcept nogil:
+cdef void _backward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
     """x = U⁻¹ x."""
     cdef Py_ssize_t i, j, i0
-    cdef const float* col
-    cdef float c
+    cdef const real* col
+    cdef real c
     for j in range(n - 1, -1, -1):
         col = &U[j * ld]
         i0 = j - kd if j > kd else 0
@@ -890,7 +894,8 @@ cdef class Stepper:
                                           &self.inv64[0], &self.inv32[0], &self.work32[0])
                 else:                   # (likewise, in double)
                     for j in range(n):
-                        memcpy(&self.fac64[self.pad + j * ldc], &self.S[kd + j * ldab], (kd + 1) * sizeof(double))
+                        memcpy(&self.fac64[self.pad + j * ldc], &self.S[kd + j * ldab],
+                               (kd + 1) * sizeof(double))
                     info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
                                           &self.inv64[0], &self.inv_d[0], &self.work_d[0])
             if info != 0:           # not positive definite: LU of the same matrix
@@ -955,12 +960,12 @@ cdef class Stepper:
                 for i in range(nw):
                     for p in range(nn):
                         self.tmp32[p] = <float> self.Y[i * n + self.r0 + p]
-                    _forward32(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0])
+                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0], 0)
                     for p in range(nn):
                         self.Y[i * n + self.r0 + p] = self.tmp32[p]
             else:
                 for i in range(nw):
-                    self._band_forward(&self.Y[i * n], self.r0)
+                    _forward(&self.fac64[self.pad + kd], ldc - 1, n, kd, &self.Y[i * n], self.r0)
         for j in range(nw):
             for i in range(nw):
                 c = 0.0
@@ -978,52 +983,9 @@ cdef class Stepper:
         elif self.single:
             self._single_solve(b, trans)
         elif trans == b'T':
-            self._band_forward(b, 0)
+            _forward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b, 0)
         else:
-            self._band_backward(b)
-
-    # The double band's triangular solves written out (bands up to OWN_BAND): LAPACK's (dtbsv)
-    # calls a BLAS dot or axpy per column, and on a band of a few dozen that call costs more
-    # than its arithmetic (a tenth of the strip's run under perf). Both sweep the columns of
-    # U, stored contiguously.
-    cdef void _band_forward(self, double* b, int start) noexcept nogil:
-        """b = U⁻ᵀ b for the banded Cholesky factor (U(i, j) at fac64[pad + kd + i − j + j·ldc]),
-        b being zero above row `start`. Eight partial sums: the compiler makes them vector
-        instructions (a single running sum is a chain of dependent additions)."""
-        cdef Py_ssize_t n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0, l
-        cdef const double* col
-        cdef double acc[8]
-        cdef double s
-        for j in range(start, n):
-            col = &self.fac64[self.pad + kd - j + j * ldc]     # col[i] = U(i, j)
-            i0 = max(j - kd, start)
-            for l in range(8):
-                acc[l] = 0.0
-            i = i0
-            while i + 8 <= j:
-                for l in range(8):
-                    acc[l] = acc[l] + col[i + l] * b[i + l]
-                i = i + 8
-            s = 0.0
-            while i < j:
-                s = s + col[i] * b[i]
-                i = i + 1
-            for l in range(8):
-                s = s + acc[l]
-            b[j] = (b[j] - s) / col[j]
-
-    cdef void _band_backward(self, double* b) noexcept nogil:
-        """b = U⁻¹ b for the banded Cholesky factor."""
-        cdef int n = self.n, kd = self.kd, ldc = self.ldc, i, j, i0
-        cdef const double* col
-        cdef double x
-        for j in range(n - 1, -1, -1):
-            col = &self.fac64[self.pad + kd - j + j * ldc]
-            i0 = j - kd if j > kd else 0
-            x = b[j] / col[j]
-            b[j] = x
-            for i in range(i0, j):
-                b[i] = b[i] - col[i] * x
+            _backward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b)
 
     # A wide band's single-precision factor. U(i, j) is at fac32[pad + kd + i + j·(ldc − 1)], so
     # the band is a dense matrix with leading dimension ldc − 1 (as in dpbtrf) whose entries
@@ -1037,9 +999,9 @@ cdef class Stepper:
         for i in range(self.n):
             x[i] = <float> b[i]
         if trans == b'T':
-            _forward32(U, self.ldc - 1, self.n, self.kd, x)
+            _forward(U, self.ldc - 1, self.n, self.kd, x, 0)
         else:
-            _backward32(U, self.ldc - 1, self.n, self.kd, x)
+            _backward(U, self.ldc - 1, self.n, self.kd, x)
         for i in range(self.n):
             b[i] = x[i]
 
