@@ -75,11 +75,12 @@ cdef double THETA_MIN = 0.3
 cdef double REFRESH_ITERATES = 6.0
 # Bandwidths up to which the band's Cholesky factor is double precision (single beyond).
 cdef int OWN_BAND = 64
+# Columns of a band's blocks in its factorisation: a wide band's (≤ OWN_BAND + 1), and a
+# narrow one's (double precision; its pad of NARROW_BLOCK − 1 zero rows costs its solves
+# nothing, they skip it). At most BLOCK: _factor_block's buffers are BLOCK wide.
 cdef enum:
-    BLOCK = 64      # columns of a wide band's blocks in its factorisation (≤ OWN_BAND + 1)
-# and of a narrow band's (double precision; its pad of NARROW_BLOCK − 1 zero rows costs its
-# solves nothing, they skip it)
-cdef int NARROW_BLOCK = 32
+    BLOCK = 64
+    NARROW_BLOCK = 32
 cdef int ANDERSON = 5
 
 
@@ -275,7 +276,8 @@ cdef class Stepper:
     cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
     cdef double[::1] fac64              # a narrow band's, in double (fac: LU's and the dense factors)
     cdef float[::1] inv32, work32       # a block's inverse triangle and rows, while factorising
-    cdef double[::1] inv64, inv_d, work_d
+    cdef double[::1] inv_d, work_d      # (likewise, for the double factor)
+    cdef double[::1] block_scratch      # a block's triangle and its inverse in double (_factor_block)
     cdef bint single
     cdef int[::1] ipiv
     cdef bint chol
@@ -409,7 +411,7 @@ cdef class Stepper:
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
         self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
         band = self.kind == 1
-        self.inv64 = np.zeros(2 * BLOCK * BLOCK if band else 1)
+        self.block_scratch = np.zeros(2 * BLOCK * BLOCK if band else 1)
         self.inv32 = np.zeros(BLOCK * BLOCK if self.single else 1, dtype=np.float32)
         self.work32 = np.zeros(BLOCK * self.kd if self.single else 1, dtype=np.float32)
         self.inv_d = np.zeros(BLOCK * BLOCK if band and not self.single else 1)
@@ -891,13 +893,13 @@ cdef class Stepper:
                         for i in range(kd + 1):
                             self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
                     info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.inv64[0], &self.inv32[0], &self.work32[0])
+                                          &self.block_scratch[0], &self.inv32[0], &self.work32[0])
                 else:                   # (likewise, in double)
                     for j in range(n):
                         memcpy(&self.fac64[self.pad + j * ldc], &self.S[kd + j * ldab],
                                (kd + 1) * sizeof(double))
                     info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.inv64[0], &self.inv_d[0], &self.work_d[0])
+                                          &self.block_scratch[0], &self.inv_d[0], &self.work_d[0])
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))

@@ -45,6 +45,14 @@ def build(kind, variant):
     return mechanism(variant, "cardan" if kind == "cardan" else "euler-parameters")
 
 
+def dense_newton_matrix(st, layout, state, bp, gp):
+    """(the stepper's whole Newton matrix at state: plate block from its storage, the border,
+    the corner, in one; the plate block), dense."""
+    S, W, C = st.newton_matrix(*state, bp, gp)
+    plate_block = layout["storage"].to_dense(S)
+    return (np.block([[plate_block, W], [W.T, C]]) if W.size else plate_block), plate_block
+
+
 @pytest.mark.parametrize("kind,variant", SYSTEMS)
 def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, variant):
     system = build(kind, variant)
@@ -58,9 +66,7 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
     # The Newton matrix: plate block from the storage, the border, the corner, in one.
     A_ref = newton_matrix(ref, bp)
     A_ref = A_ref if isinstance(A_ref, np.ndarray) else A_ref.toarray()
-    S, W, C = st.newton_matrix(q, v, acc, lam, bp, gp)
-    plate_block = system.step_layout()["storage"].to_dense(S)
-    A = np.block([[plate_block, W], [W.T, C]]) if W.size else plate_block
+    A, _ = dense_newton_matrix(st, system.step_layout(), (q, v, acc, lam), bp, gp)
     # Σ λ ∂²Φ is a central difference in both: equal to its round-off, far below the rest.
     assert np.abs(A - A_ref).max() < 1e-9 * np.abs(A_ref).max()
 
@@ -106,9 +112,7 @@ def falling(system, steps=10):
 def newton_solve_error(system, st, layout, state, bp, gp):
     """max |x − x_ref| / max |x_ref| of the stepper's solution of a Newton system against a
     dense double solve, and the plate block's least eigenvalue."""
-    S, W, C = st.newton_matrix(*state, bp, gp)
-    plate_block = layout["storage"].to_dense(S)
-    A = np.block([[plate_block, W], [W.T, C]]) if W.size else plate_block
+    A, plate_block = dense_newton_matrix(st, layout, state, bp, gp)
     b = rng.standard_normal(A.shape[0])
     ref = np.linalg.solve(A, b)
     error = np.abs(st.solve_newton(*state, bp, gp, b) - ref).max() / np.abs(ref).max()
