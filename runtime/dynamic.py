@@ -259,11 +259,14 @@ class StepControl:
     h_min: float = 1e-12
     rejected: int = 0
     recent: list = field(default_factory=list)
+    positions: np.ndarray = field(default=None, repr=False)   # of the model, found at the first step
 
     def step(self, integ, s, h):
         """(the accepted state, the next step size) from s with a first try of h."""
         limit = self.tol * integ.model.length
-        positions = integ.model.position_coordinates()
+        if self.positions is None:
+            self.positions = integ.model.position_coordinates()
+        positions = self.positions
         weight = abs(integ.beta - 1 / 6)
         while True:
             new = integ.advance(s, h)
