@@ -36,16 +36,20 @@ class Assembler:
 
 class StorageMap:
     """Where each element matrix entry goes in a solver's storage of the reduced matrix: an
-    index (ne, n, n) into dense (column-major), banded (LAPACK general band layout, in a
-    bandwidth-reducing order) or sparse (the assembler's CSR values) storage, −1 where an
-    entry is dropped (an eliminated coordinate, or the lower triangle nobody reads).
+    index (ne, n, n) into dense (column-major), banded (in a bandwidth-reducing order) or
+    sparse (the assembler's CSR values) storage, −1 where an entry is dropped (an eliminated
+    coordinate, or the lower triangle nobody reads).
+
+    A band is LAPACK's general layout (3kd + 1 rows, room for LU), or for a `symmetric`
+    matrix its upper triangle alone (kd + 1 rows, as ?pbtrf takes it): a third of the memory
+    to clear, scatter into and read for each new matrix.
 
     `kind` is chosen by size: dense while the band saves nothing, banded while its
     factorisation stays cheap, sparse (a Python factoriser, `factorize(values) -> solve`)
     beyond.
     """
 
-    def __init__(self, assembler, dofs, reduced, kind=None, factorize=None):
+    def __init__(self, assembler, dofs, reduced, kind=None, factorize=None, symmetric=False):
         from ancf.solvers import BAND_FLOPS_LIMIT, DENSE_LIMIT, band_ordering
         n, a = assembler.n, assembler
         r = reduced[dofs]                                             # (ne, k)
@@ -66,8 +70,12 @@ class StorageMap:
             inv = np.empty_like(perm)
             inv[perm] = np.arange(n)
             pi, pj = inv[rows], inv[cols]
-            ldab = 3 * kd + 1
-            positions[a._mat_keep] = (2 * kd + pi - pj) + pj * ldab
+            if symmetric:
+                ldab = kd + 1
+                positions[a._mat_keep] = np.where(pi <= pj, (kd + pi - pj) + pj * ldab, -1)
+            else:
+                ldab = 3 * kd + 1
+                positions[a._mat_keep] = (2 * kd + pi - pj) + pj * ldab
             self.kd, self.perm, self.size = kd, np.ascontiguousarray(perm, dtype=np.int64), ldab * n
         elif kind == "sparse":
             import scipy.sparse as sps
@@ -79,7 +87,7 @@ class StorageMap:
             self.factorize = factorize_values
         else:
             raise ValueError(f"storage {kind!r}: expected dense, banded or sparse")
-        self.kind = kind
+        self.kind, self.symmetric = kind, symmetric and kind == "banded"
         self.positions = positions.reshape(ne, k, k)
         self._rows, self._cols, self._keep, self.n = rows, cols, a._mat_keep, n
 
@@ -87,5 +95,8 @@ class StorageMap:
         """The reduced matrix held in `values` (this storage), as a dense array."""
         D = np.zeros((self.n, self.n))
         where = self.positions.ravel()[self._keep]
-        D[self._rows, self._cols] = values[where]
+        held = where >= 0
+        D[self._rows[held], self._cols[held]] = values[where[held]]
+        if self.symmetric:          # each pair is held once, on or above the band's diagonal
+            D += D.T - np.diag(np.diag(D))
         return D

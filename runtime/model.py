@@ -213,7 +213,7 @@ class PlateModel:
                 "sbar": el.load(), "area": self.mesh.da * self.mesh.db,
                 "damping": damping_model.code(d), "damping_coefficients": damping_model.coefficients(d),
                 "storage": StorageMap(self.assembler, dofs, self.reduced, storage,
-                                      DirectSolver(symmetric=self.symmetric).factorize),
+                                      DirectSolver(symmetric=self.symmetric).factorize, self.symmetric),
                 "tangent_rule": self.newton_rule(),
                 # per node, where its r, r_,1, r_,2 and r_,12 start among the unknowns (−1: fixed),
                 # and their reference values: the nodes' frames, to turn a reused matrix with them

@@ -268,7 +268,8 @@ cdef class Stepper:
     cdef double[:, :, ::1] Ke
     # storage of the plate block
     cdef readonly str storage
-    cdef int kind, kd, ldab
+    cdef int kind, kd, ldab             # ldab: LU's general band (3kd + 1 rows a column)
+    cdef int sld, s0                    # S's band: rows a column, and where its upper triangle starts
     cdef int pad, ldc                   # Cholesky's compact band: zero rows above it, column length
     cdef const long[:, :, ::1] kmap
     cdef const long[::1] perm
@@ -362,10 +363,13 @@ cdef class Stepper:
         self.kmap, self.kd = st.positions, st.kd
         self.perm = st.perm
         self.ldab = 3 * st.kd + 1
+        # A symmetric band holds its upper triangle alone (ancf.assembly.StorageMap)
+        self.sld, self.s0 = (st.kd + 1, 0) if st.symmetric else (self.ldab, st.kd)
         self.pad = (BLOCK if st.kd > OWN_BAND else NARROW_BLOCK) - 1
         self.ldc = st.kd + 1 + self.pad
         self.S = np.zeros(st.size)
-        self.fac = np.zeros(st.size if self.kind != 2 else 1)
+        # (LU's storage: only touched, and so only given memory, when Cholesky fails)
+        self.fac = np.zeros(self.n * self.ldab if self.kind == 1 else st.size if self.kind == 0 else 1)
         self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
         self.factorize_sparse = st.factorize
         # border
@@ -862,6 +866,7 @@ cdef class Stepper:
     cdef int _factorize(self) noexcept nogil:
         """Factorise the plate block, then the Schur complement of the border. 0, or 1 when singular."""
         cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, nw = self.nw, one = 1, ldc = self.ldc
+        cdef int sld = self.sld, s0 = self.s0
         cdef char uplo = b'U'
         cdef Py_ssize_t i, j, k
         cdef double c
@@ -891,18 +896,21 @@ cdef class Stepper:
                 if self.single:         # (the pad rows: zeros since allocation, never written)
                     for j in range(n):
                         for i in range(kd + 1):
-                            self.fac32[self.pad + i + j * ldc] = <float> self.S[kd + i + j * ldab]
+                            self.fac32[self.pad + i + j * ldc] = <float> self.S[s0 + i + j * sld]
                     info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
                                           &self.block_scratch[0], &self.inv32[0], &self.work32[0])
                 else:                   # (likewise, in double)
                     for j in range(n):
-                        memcpy(&self.fac64[self.pad + j * ldc], &self.S[kd + j * ldab],
+                        memcpy(&self.fac64[self.pad + j * ldc], &self.S[s0 + j * sld],
                                (kd + 1) * sizeof(double))
                     info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
                                           &self.block_scratch[0], &self.inv_d[0], &self.work_d[0])
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
-                memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
+                if self.kind == 1 and sld != ldab:
+                    self._full_band()
+                else:
+                    memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
                 if self.kind == 0:
                     dgetrf(&n, &n, &self.fac[0], &n, &self.ipiv[0], &info)
                 else:
@@ -910,6 +918,18 @@ cdef class Stepper:
                 if info != 0:
                     return 1
         return self._factorize_border() if nw else 0
+
+    cdef void _full_band(self) noexcept nogil:
+        """LU's general band in fac from the upper triangle S holds: each entry above the
+        diagonal also in its mirror place below it."""
+        cdef Py_ssize_t i, j, kd = self.kd, ldab = self.ldab, sld = self.sld
+        cdef double x
+        memset(&self.fac[0], 0, self.fac.shape[0] * sizeof(double))
+        for j in range(self.n):
+            for i in range(max(0, kd - j), kd + 1):     # row j − kd + i, column j
+                x = self.S[i + j * sld]
+                self.fac[kd + i + j * ldab] = x
+                self.fac[2 * kd + (kd - i) + (j - kd + i) * ldab] = x
 
     cdef int _factorize_border(self) noexcept nogil:
         """The Schur complement Σ = C − Wᵀ A⁻¹ W of the border, with the plate block's factor.

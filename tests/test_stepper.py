@@ -71,6 +71,26 @@ def test_compiled_residual_and_newton_matrix_equal_the_python_assembly(kind, var
     assert np.abs(A - A_ref).max() < 1e-9 * np.abs(A_ref).max()
 
 
+def test_a_symmetric_band_holds_its_upper_triangle_alone():
+    # kd + 1 rows a column instead of LU's 3kd + 1; the matrix it holds is the whole one, the
+    # Python assembly's, as the general band holds it. The quadratic mass-weighted drag's
+    # Jacobian is not symmetric: its band keeps both triangles.
+    from ancf.assembly import StorageMap
+    system = plate("quadratic", n2=6)
+    state, bp, gp = random_state(system), 3.1e5, 1.2e3
+    upper = system.step_layout(storage="banded")
+    st = upper["storage"]
+    general = {**upper, "storage": StorageMap(system.assembler, system.mesh.dofs, system.reduced, "banded")}
+    assert st.symmetric and st.size == (st.kd + 1) * system.n
+    assert general["storage"].size == (3 * st.kd + 1) * system.n
+    A_upper, _ = dense_newton_matrix(Stepper(upper), upper, state, bp, gp)
+    A_general, _ = dense_newton_matrix(Stepper(general), general, state, bp, gp)
+    A_ref = newton_matrix(system.residual(*state, bp, gp, True), bp).toarray()
+    assert np.abs(A_upper - A_general).max() <= 1e-15 * np.abs(A_ref).max()
+    assert np.abs(A_upper - A_ref).max() < 1e-12 * np.abs(A_ref).max()
+    assert not plate("quadratic-mass", n2=6).step_layout(storage="banded")["storage"].symmetric
+
+
 @pytest.mark.parametrize("newton", ["full", "modified"])
 @pytest.mark.parametrize("storage,n2,body", [("dense", 2, True), ("banded", 2, True), ("banded", 6, True),
                                              ("banded", 6, False), ("sparse", 2, True)])
