@@ -886,8 +886,8 @@ cdef class Stepper:
                 dpotrf(&uplo, &n, &self.fac[0], &n, &info)
             else:
                 # Cholesky's band is stored compactly (kd + 1 rows a column, not the 3kd + 1 of
-                # the storage, which leaves room for LU): a third of the memory the solves sweep.
-                # BLOCK − 1 zero rows above it (NARROW_BLOCK − 1 on narrow bands) let the
+                # a general band's storage, which leaves room for LU): a third of the memory the
+                # solves sweep. BLOCK − 1 zero rows above it (NARROW_BLOCK − 1 on narrow bands) let the
                 # factorisation take each block's rows as one dense matrix.
                 # A wide band's factor is single precision: it is a preconditioner of Newton's
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
