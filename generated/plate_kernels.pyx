@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 5cd7dc479f6a0c41f4e315076c0b862b74a73b7a422a549850d464096bf99997
+# inputs: sha256 0eed9a154f51a25a2c4453d059c90d5ce659af5ab7216bf0f231ddbccaa0ad8f
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -17,6 +17,11 @@ from cpython.pycapsule cimport PyCapsule_New
 
 from libc.math cimport sqrt
 from libc.string cimport memset
+
+cdef extern from *:
+    # Pointers that no other pointer of the same call overlaps (the pointwise kernels' lanes).
+    ctypedef double* double_restrict "double * __restrict__"
+    ctypedef const double* const_double_restrict "const double * __restrict__"
 
 CURVATURE_NORMALIZATION = "cubed"
 OPERATIONS = { "energy_density": 95, "energy_gradient": 431, "energy_hessian": 2259, "strain_curvature": 64, "hermite": 53, "rigidities": 15, "mass16": 70, "load16": 13 }
@@ -39,7 +44,7 @@ cdef inline void _energy_density(const double* q, const double* P, double* W) no
     cdef double t8 = q[12]*t3 + q[13]*t4 + q[14]*t2
     W[0] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[10]*t4 + q[11]*t2 + q[9]*t3)*(q[10]*t4 + q[11]*t2 + q[9]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])*(((1.0/2.0))*q[0]*q[3] + ((1.0/2.0))*q[1]*q[4] + ((1.0/2.0))*q[2]*q[5])) + P[1]*(t1*t1))/(P[4]*P[4])
 
-cdef inline void _energy_density_lanes(const double* q, const double* P, double* W) noexcept nogil:
+cdef inline void _energy_density_lanes(const_double_restrict q, const_double_restrict P, double_restrict W) noexcept nogil:
     # W(q; P) at 4 points, [slot][point]; 95 operations a point
     cdef double t0
     cdef double t1
@@ -158,7 +163,7 @@ cdef inline void _energy_gradient(const double* q, const double* P, double* g) n
     g[13] = t13*t21 + t38*t75
     g[14] = t16*t21 + t38*t76
 
-cdef inline void _energy_gradient_lanes(const double* q, const double* P, double* g) noexcept nogil:
+cdef inline void _energy_gradient_lanes(const_double_restrict q, const_double_restrict P, double_restrict g) noexcept nogil:
     # ∂W/∂q (15) at 4 points, [slot][point]; 431 operations a point
     cdef double t0
     cdef double t1
@@ -898,7 +903,7 @@ cdef inline void _energy_hessian(const double* q, const double* P, double* g, do
     H[209] = H[223] = t27*t427
     H[224] = t147*t423
 
-cdef inline void _energy_hessian_lanes(const double* q, const double* P, double* g, double* H) noexcept nogil:
+cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_restrict P, double_restrict g, double_restrict H) noexcept nogil:
     # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric) at 4 points, [slot][point]; 2259 operations a point
     cdef double t0
     cdef double t1
