@@ -127,6 +127,10 @@ class Integrator:
         e["total"] = e["kinetic"] + e["strain"] + e["external"] + s.dissipated
         return e
 
+    def newton_factors(self, h):
+        """(β′, γ′) = (∂q̈/∂q, ∂v/∂q) of a step of h: its Newton matrix is β′M + γ′C + K."""
+        return (1 - self.am) / (self.beta * h * h * (1 - self.af)), self.gamma / (self.beta * h)
+
     def step(self, s, h):
         """One step of size h from state s; returns the new state or raises SimulationError."""
         if self._stepper is not None:
@@ -142,8 +146,7 @@ class Integrator:
         a = (af * s.acc - am * s.a + (1 - af) * acc) / (1 - am)
         u = s.u + h * s.v + h * h * ((0.5 - beta) * s.a + beta * a)
         v = s.v + h * ((1 - gamma) * s.a + gamma * a)
-        bp = (1 - am) / (beta * h * h * (1 - af))   # ∂q̈/∂q
-        gp = gamma / (beta * h)                     # ∂v/∂q
+        bp, gp = self.newton_factors(h)
         res_norm, scale, cons, finite = np.inf, 1.0, 0.0, True
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()

@@ -393,7 +393,6 @@ class Recorder:
             csv.writer(fh).writerow(header)
         return fh, _Rows(fh, len(header) - 1)
 
-
     @property
     def rows(self):
         """Rows written to each CSV."""

@@ -207,16 +207,15 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
 # sgemv and strsv by blocks of 64 columns swept a wide factor at a third of this rate
 # (bench/README.md). Sixteen partial sums make the dot products vector instructions (a single
 # running sum is a chain of dependent additions).
-cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x,
-                   Py_ssize_t start) noexcept nogil:
-    """x = U⁻ᵀ x, x being zero above row `start`."""
+cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
+    """x = U⁻ᵀ x."""
     cdef Py_ssize_t i, j, i0, l
     cdef const real* col
     cdef real acc[16]
     cdef real s
-    for j in range(start, n):
+    for j in range(n):
         col = &U[j * ld]
-        i0 = max(j - kd, start)
+        i0 = max(j - kd, 0)
         for l in range(16):
             acc[l] = 0.0
         i = i0
@@ -982,12 +981,12 @@ cdef class Stepper:
                 for i in range(nw):
                     for p in range(nn):
                         self.tmp32[p] = <float> self.Y[i * n + self.r0 + p]
-                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0], 0)
+                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0])
                     for p in range(nn):
                         self.Y[i * n + self.r0 + p] = self.tmp32[p]
             else:
                 for i in range(nw):
-                    _forward(&self.fac64[self.pad + kd], ldc - 1, n, kd, &self.Y[i * n], self.r0)
+                    _forward(&self.fac64[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.Y[i * n + self.r0])
         for j in range(nw):
             for i in range(nw):
                 c = 0.0
@@ -1005,14 +1004,12 @@ cdef class Stepper:
         elif self.single:
             self._single_solve(b, trans)
         elif trans == b'T':
-            _forward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b, 0)
+            _forward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b)
         else:
             _backward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b)
 
-    # A wide band's single-precision factor. U(i, j) is at fac32[pad + kd + i + j·(ldc − 1)], so
-    # the band is a dense matrix with leading dimension ldc − 1 (as in dpbtrf) whose entries
-    # within pad + kd rows above the diagonal may be addressed: a block of BLOCK rows from
-    # its diagonal to kd columns beyond it is one dense matrix, the band's zeros included.
+    # A wide band's single-precision factor: U(i, j) at fac32[pad + kd + i + j·(ldc − 1)], a
+    # dense matrix of leading dimension ldc − 1 as in dpbtrf's layout.
     cdef void _single_solve(self, double* b, char trans) noexcept nogil:
         """b = U⁻ᵀ b (trans 'T') or U⁻¹ b ('N') through the single-precision factor."""
         cdef Py_ssize_t i
@@ -1021,7 +1018,7 @@ cdef class Stepper:
         for i in range(self.n):
             x[i] = <float> b[i]
         if trans == b'T':
-            _forward(U, self.ldc - 1, self.n, self.kd, x, 0)
+            _forward(U, self.ldc - 1, self.n, self.kd, x)
         else:
             _backward(U, self.ldc - 1, self.n, self.kd, x)
         for i in range(self.n):

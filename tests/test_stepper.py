@@ -125,8 +125,7 @@ def falling(system, steps=10):
     with single_thread_blas():
         for _ in range(steps):
             s = integ.advance(s, 2e-3)
-    bp, gp = (1 - integ.am) / (integ.beta * 4e-6 * (1 - integ.af)), integ.gamma / (integ.beta * 2e-3)
-    return (s.u, s.v, s.acc, s.lam), bp, gp
+    return (s.u, s.v, s.acc, s.lam), *integ.newton_factors(2e-3)
 
 
 def newton_solve_error(system, st, layout, state, bp, gp):
