@@ -15,6 +15,14 @@ MAX_GAUSS = 10
 # the pointwise gradient is straight-line scalar code, which the compiler puts on the vector
 # lanes only when it is a loop over points.
 LANES = 4
+# The element loop holds its points' local vectors and gradients as rows of this many
+# ([slot][point], all points of the rule padded to whole batches of LANES): the lanes kernels
+# read and write them at a stride known to the compiler.
+POINTS = -(-MAX_GAUSS * MAX_GAUSS // LANES) * LANES
+# Gauss rules (points along p1, p2) the element loop is also compiled for, its short loops along
+# a side unrolled: the residual's default and modified Newton's matrix's (other rules take
+# the loop for any rule).
+FIXED_RULES = ((5, 5), (4, 4))
 # Component pairs (c, cc), c <= cc, of the symmetric tangent's 3×3 blocks: the element loop
 # computes these and mirrors the rest.
 COMPONENT_PAIRS = tuple((c, c) for c in range(3)) + tuple((c, cc) for c in range(3) for cc in range(c + 1, 3))
@@ -64,16 +72,16 @@ def energy_kernels(normalization):
     n = len(q)
     upper = [(f"H[{i * n + j}] = H[{j * n + i}]" if i != j else f"H[{i * n + j}]", e)
              for (i, j), e in hess.items()]
-    lane_slots = {**{s: f"q[{i * LANES} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")}
+    lane_slots = {**{s: f"q[{i * POINTS} + lane]" for i, s in enumerate(q)}, **_slots(params, "P")}
     return [
         pointwise("energy_density", QP + "double* W", [("W[0]", W)], slots, "W(q; P)",
                   lanes=(LANES, lane_slots, ["W[lane]"])),
         pointwise("energy_gradient", QP + "double* g", [(f"g[{i}]", e) for i, e in enumerate(grad)], slots,
-                  "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)])),
+                  "∂W/∂q (15)", lanes=(LANES, lane_slots, [f"g[{i * POINTS} + lane]" for i in range(n)])),
         pointwise("energy_hessian", QP + "double* g, double* H",
                   [(f"g[{i}]", e) for i, e in enumerate(grad)] + upper, slots,
                   "∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric)",
-                  lanes=(LANES, lane_slots, [f"g[{i * LANES} + lane]" for i in range(n)] + [
+                  lanes=(LANES, lane_slots, [f"g[{i * POINTS} + lane]" for i in range(n)] + [
                       (f"H[{(i * n + j) * LANES} + lane] = H[{(j * n + i) * LANES} + lane]" if i != j
                        else f"H[{(i * n + j) * LANES} + lane]") for (i, j) in hess])),
     ]
@@ -219,6 +227,8 @@ def plate_spec(options=None, workers=1):
         "node_map": [[*hermite.node_of(k)[0], hermite.node_of(k)[1]] for k in range(16)],
         "max_gauss": MAX_GAUSS,
         "lanes": LANES,
+        "points": POINTS,
+        "fixed_rules": [list(r) for r in FIXED_RULES],
         "pairs": [list(p) for p in COMPONENT_PAIRS],
         "buffers": element_loop(),
         "kernels": {k["name"]: k for k in groups["kernels"]},

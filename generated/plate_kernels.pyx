@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 0eed9a154f51a25a2c4453d059c90d5ce659af5ab7216bf0f231ddbccaa0ad8f
+# inputs: sha256 5078662b6435921de5ad63b35049a3c16b2988221a8b63d5925784de014d7c63
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -57,16 +57,16 @@ cdef inline void _energy_density_lanes(const_double_restrict q, const_double_res
     cdef double t8
     cdef int lane
     for lane in range(4):
-        t0 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[4 + lane]*q[4 + lane]) + ((1.0/2.0))*(q[8 + lane]*q[8 + lane]) + (-1.0/2.0)
-        t1 = ((1.0/2.0))*(q[12 + lane]*q[12 + lane]) + ((1.0/2.0))*(q[16 + lane]*q[16 + lane]) + ((1.0/2.0))*(q[20 + lane]*q[20 + lane]) + (-1.0/2.0)
-        t2 = q[0 + lane]*q[16 + lane] - q[4 + lane]*q[12 + lane]
-        t3 = q[4 + lane]*q[20 + lane] - q[8 + lane]*q[16 + lane]
-        t4 = -q[0 + lane]*q[20 + lane] + q[8 + lane]*q[12 + lane]
+        t0 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[100 + lane]*q[100 + lane]) + ((1.0/2.0))*(q[200 + lane]*q[200 + lane]) + (-1.0/2.0)
+        t1 = ((1.0/2.0))*(q[300 + lane]*q[300 + lane]) + ((1.0/2.0))*(q[400 + lane]*q[400 + lane]) + ((1.0/2.0))*(q[500 + lane]*q[500 + lane]) + (-1.0/2.0)
+        t2 = q[0 + lane]*q[400 + lane] - q[100 + lane]*q[300 + lane]
+        t3 = q[100 + lane]*q[500 + lane] - q[200 + lane]*q[400 + lane]
+        t4 = -q[0 + lane]*q[500 + lane] + q[200 + lane]*q[300 + lane]
         t5 = 1.0/((((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))*((t2*t2) + (t3*t3) + (t4*t4))))
-        t6 = q[24 + lane]*t3 + q[28 + lane]*t4 + q[32 + lane]*t2
+        t6 = q[600 + lane]*t3 + q[700 + lane]*t4 + q[800 + lane]*t2
         t7 = ((1.0/2.0))*t5
-        t8 = q[48 + lane]*t3 + q[52 + lane]*t4 + q[56 + lane]*t2
-        W[lane] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)*(q[40 + lane]*t4 + q[44 + lane]*t2 + q[36 + lane]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])*(((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])) + P[1]*(t1*t1))/(P[4]*P[4])
+        t8 = q[1200 + lane]*t3 + q[1300 + lane]*t4 + q[1400 + lane]*t2
+        W[lane] = P[0]*(t6*t6)*t7 + P[3]*t5*t6*t8 + P[2]*t5*((q[1000 + lane]*t4 + q[1100 + lane]*t2 + q[900 + lane]*t3)*(q[1000 + lane]*t4 + q[1100 + lane]*t2 + q[900 + lane]*t3)) + P[1]*t7*(t8*t8) + 6.0*(P[0]*(t0*t0) + 2.0*P[3]*t0*t1 + 2.0*P[2]*((((1.0/2.0))*q[0 + lane]*q[300 + lane] + ((1.0/2.0))*q[100 + lane]*q[400 + lane] + ((1.0/2.0))*q[200 + lane]*q[500 + lane])*(((1.0/2.0))*q[0 + lane]*q[300 + lane] + ((1.0/2.0))*q[100 + lane]*q[400 + lane] + ((1.0/2.0))*q[200 + lane]*q[500 + lane])) + P[1]*(t1*t1))/(P[4]*P[4])
 
 cdef inline void _energy_gradient(const double* q, const double* P, double* g) noexcept nogil:
     # ∂W/∂q (15); 431 operations after CSE
@@ -245,37 +245,37 @@ cdef inline void _energy_gradient_lanes(const_double_restrict q, const_double_re
     cdef int lane
     for lane in range(4):
         t0 = 2.0*q[0 + lane]
-        t1 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[4 + lane]*q[4 + lane]) + ((1.0/2.0))*(q[8 + lane]*q[8 + lane]) + (-1.0/2.0)
+        t1 = ((1.0/2.0))*(q[0 + lane]*q[0 + lane]) + ((1.0/2.0))*(q[100 + lane]*q[100 + lane]) + ((1.0/2.0))*(q[200 + lane]*q[200 + lane]) + (-1.0/2.0)
         t2 = P[0]*t1
-        t3 = ((1.0/2.0))*(q[12 + lane]*q[12 + lane]) + ((1.0/2.0))*(q[16 + lane]*q[16 + lane]) + ((1.0/2.0))*(q[20 + lane]*q[20 + lane]) + (-1.0/2.0)
+        t3 = ((1.0/2.0))*(q[300 + lane]*q[300 + lane]) + ((1.0/2.0))*(q[400 + lane]*q[400 + lane]) + ((1.0/2.0))*(q[500 + lane]*q[500 + lane]) + (-1.0/2.0)
         t4 = P[3]*t3
-        t5 = P[2]*(((1.0/2.0))*q[0 + lane]*q[12 + lane] + ((1.0/2.0))*q[4 + lane]*q[16 + lane] + ((1.0/2.0))*q[8 + lane]*q[20 + lane])
-        t6 = 2.0*q[12 + lane]
+        t5 = P[2]*(((1.0/2.0))*q[0 + lane]*q[300 + lane] + ((1.0/2.0))*q[100 + lane]*q[400 + lane] + ((1.0/2.0))*q[200 + lane]*q[500 + lane])
+        t6 = 2.0*q[300 + lane]
         t7 = 6.0/(P[4]*P[4])
-        t8 = q[52 + lane]*q[20 + lane]
-        t9 = q[4 + lane]*q[20 + lane]
-        t10 = q[8 + lane]*q[16 + lane]
+        t8 = q[1300 + lane]*q[500 + lane]
+        t9 = q[100 + lane]*q[500 + lane]
+        t10 = q[200 + lane]*q[400 + lane]
         t11 = -t10 + t9
-        t12 = q[0 + lane]*q[20 + lane]
-        t13 = q[8 + lane]*q[12 + lane] - t12
-        t14 = q[0 + lane]*q[16 + lane]
-        t15 = q[4 + lane]*q[12 + lane]
+        t12 = q[0 + lane]*q[500 + lane]
+        t13 = q[200 + lane]*q[300 + lane] - t12
+        t14 = q[0 + lane]*q[400 + lane]
+        t15 = q[100 + lane]*q[300 + lane]
         t16 = t14 - t15
-        t17 = q[24 + lane]*t11 + q[28 + lane]*t13 + q[32 + lane]*t16
+        t17 = q[600 + lane]*t11 + q[700 + lane]*t13 + q[800 + lane]*t16
         t18 = (t11*t11) + (t13*t13) + (t16*t16)
         t19 = 1.0/((t18*t18*t18))
         t20 = P[3]*t19
         t21 = t17*t20
-        t22 = q[16 + lane]*q[32 + lane]
-        t23 = q[20 + lane]*q[28 + lane]
-        t24 = q[48 + lane]*t11 + q[52 + lane]*t13 + q[56 + lane]*t16
+        t22 = q[400 + lane]*q[800 + lane]
+        t23 = q[500 + lane]*q[700 + lane]
+        t24 = q[1200 + lane]*t11 + q[1300 + lane]*t13 + q[1400 + lane]*t16
         t25 = t20*t24
         t26 = 1.0/((t18*t18*t18*t18))
         t27 = 6.0*t16
-        t28 = t26*(-q[16 + lane]*t27 + 6.0*q[20 + lane]*t13)
-        t29 = q[40 + lane]*t13 + q[44 + lane]*t16 + q[36 + lane]*t11
+        t28 = t26*(-q[400 + lane]*t27 + 6.0*q[500 + lane]*t13)
+        t29 = q[1000 + lane]*t13 + q[1100 + lane]*t16 + q[900 + lane]*t11
         t30 = P[2]*(t29*t29)
-        t31 = 2.0*q[20 + lane]
+        t31 = 2.0*q[500 + lane]
         t32 = P[2]*t19*t29
         t33 = ((1.0/2.0))*P[0]
         t34 = (t17*t17)*t33
@@ -284,58 +284,58 @@ cdef inline void _energy_gradient_lanes(const_double_restrict q, const_double_re
         t37 = (t24*t24)*t36
         t38 = t19*t24*t36
         t39 = P[3]*t17*t24
-        t40 = 2.0*q[4 + lane]
-        t41 = 2.0*q[16 + lane]
-        t42 = q[48 + lane]*q[20 + lane]
-        t43 = q[56 + lane]*q[12 + lane]
-        t44 = q[12 + lane]*q[32 + lane]
-        t45 = q[12 + lane]*t27 - 6.0*q[20 + lane]*t11
+        t40 = 2.0*q[100 + lane]
+        t41 = 2.0*q[400 + lane]
+        t42 = q[1200 + lane]*q[500 + lane]
+        t43 = q[1400 + lane]*q[300 + lane]
+        t44 = q[300 + lane]*q[800 + lane]
+        t45 = q[300 + lane]*t27 - 6.0*q[500 + lane]*t11
         t46 = t26*t30
-        t47 = 2.0*q[44 + lane]
+        t47 = 2.0*q[1100 + lane]
         t48 = t26*t45
-        t49 = 2.0*q[8 + lane]
-        t50 = q[48 + lane]*q[16 + lane]
-        t51 = q[12 + lane]*q[28 + lane]
-        t52 = q[16 + lane]*q[24 + lane]
+        t49 = 2.0*q[200 + lane]
+        t50 = q[1200 + lane]*q[400 + lane]
+        t51 = q[300 + lane]*q[700 + lane]
+        t52 = q[400 + lane]*q[600 + lane]
         t53 = 6.0*t13
-        t54 = -q[12 + lane]*t53 + 6.0*q[16 + lane]*t11
-        t55 = 2.0*q[36 + lane]
-        t56 = 2.0*q[40 + lane]
+        t54 = -q[300 + lane]*t53 + 6.0*q[400 + lane]*t11
+        t55 = 2.0*q[900 + lane]
+        t56 = 2.0*q[1000 + lane]
         t57 = t26*t54
         t58 = P[3]*t1
         t59 = P[1]*t3
-        t60 = q[4 + lane]*q[56 + lane]
-        t61 = q[4 + lane]*q[32 + lane]
-        t62 = q[4 + lane]*t27 - q[8 + lane]*t53
+        t60 = q[100 + lane]*q[1400 + lane]
+        t61 = q[100 + lane]*q[800 + lane]
+        t62 = q[100 + lane]*t27 - q[200 + lane]*t53
         t63 = t26*t62
-        t64 = q[0 + lane]*q[56 + lane]
-        t65 = q[48 + lane]*q[8 + lane]
-        t66 = q[0 + lane]*q[32 + lane]
-        t67 = q[8 + lane]*q[24 + lane]
-        t68 = -q[0 + lane]*t27 + 6.0*q[8 + lane]*t11
+        t64 = q[0 + lane]*q[1400 + lane]
+        t65 = q[1200 + lane]*q[200 + lane]
+        t66 = q[0 + lane]*q[800 + lane]
+        t67 = q[200 + lane]*q[600 + lane]
+        t68 = -q[0 + lane]*t27 + 6.0*q[200 + lane]*t11
         t69 = t26*t68
-        t70 = q[0 + lane]*q[52 + lane]
-        t71 = q[0 + lane]*q[28 + lane]
-        t72 = q[0 + lane]*t53 - 6.0*q[4 + lane]*t11
+        t70 = q[0 + lane]*q[1300 + lane]
+        t71 = q[0 + lane]*q[700 + lane]
+        t72 = q[0 + lane]*t53 - 6.0*q[100 + lane]*t11
         t73 = t26*t72
         t74 = -2.0*t10 + 2.0*t9
-        t75 = 2.0*q[8 + lane]*q[12 + lane] - 2.0*t12
+        t75 = 2.0*q[200 + lane]*q[300 + lane] - 2.0*t12
         t76 = 2.0*t14 - 2.0*t15
-        g[0 + lane] = t21*(q[56 + lane]*q[16 + lane] - t8) + t25*(t22 - t23) + t28*t30 + t28*t34 + t28*t37 + t28*t39 + t32*(-q[40 + lane]*t31 + 2.0*q[44 + lane]*q[16 + lane]) + t35*(2.0*t22 - 2.0*t23) + t38*(2.0*q[56 + lane]*q[16 + lane] - 2.0*t8) + t7*(t0*t2 + t0*t4 + t5*t6)
-        g[4 + lane] = t21*(t42 - t43) + t25*(q[20 + lane]*q[24 + lane] - t44) + t32*(-q[12 + lane]*t47 + 2.0*q[20 + lane]*q[36 + lane]) + t34*t48 + t35*(2.0*q[20 + lane]*q[24 + lane] - 2.0*t44) + t37*t48 + t38*(2.0*t42 - 2.0*t43) + t39*t48 + t45*t46 + t7*(t2*t40 + t4*t40 + t41*t5)
-        g[8 + lane] = t21*(q[52 + lane]*q[12 + lane] - t50) + t25*(t51 - t52) + t32*(q[12 + lane]*t56 - q[16 + lane]*t55) + t34*t57 + t35*(2.0*t51 - 2.0*t52) + t37*t57 + t38*(2.0*q[52 + lane]*q[12 + lane] - 2.0*t50) + t39*t57 + t46*t54 + t7*(t2*t49 + t31*t5 + t4*t49)
-        g[12 + lane] = t21*(q[52 + lane]*q[8 + lane] - t60) + t25*(q[8 + lane]*q[28 + lane] - t61) + t32*(-q[4 + lane]*t47 + 2.0*q[40 + lane]*q[8 + lane]) + t34*t63 + t35*(2.0*q[8 + lane]*q[28 + lane] - 2.0*t61) + t37*t63 + t38*(2.0*q[52 + lane]*q[8 + lane] - 2.0*t60) + t39*t63 + t46*t62 + t7*(t0*t5 + t58*t6 + t59*t6)
-        g[16 + lane] = t21*(t64 - t65) + t25*(t66 - t67) + t32*(q[0 + lane]*t47 - q[8 + lane]*t55) + t34*t69 + t35*(2.0*t66 - 2.0*t67) + t37*t69 + t38*(2.0*t64 - 2.0*t65) + t39*t69 + t46*t68 + t7*(t40*t5 + t41*t58 + t41*t59)
-        g[20 + lane] = t21*(q[4 + lane]*q[48 + lane] - t70) + t25*(q[4 + lane]*q[24 + lane] - t71) + t32*(-q[0 + lane]*t56 + 2.0*q[4 + lane]*q[36 + lane]) + t34*t73 + t35*(2.0*q[4 + lane]*q[24 + lane] - 2.0*t71) + t37*t73 + t38*(2.0*q[4 + lane]*q[48 + lane] - 2.0*t70) + t39*t73 + t46*t72 + t7*(t31*t58 + t31*t59 + t49*t5)
-        g[24 + lane] = t11*t25 + t35*t74
-        g[28 + lane] = t13*t25 + t35*t75
-        g[32 + lane] = t16*t25 + t35*t76
-        g[36 + lane] = t32*t74
-        g[40 + lane] = t32*t75
-        g[44 + lane] = t32*t76
-        g[48 + lane] = t11*t21 + t38*t74
-        g[52 + lane] = t13*t21 + t38*t75
-        g[56 + lane] = t16*t21 + t38*t76
+        g[0 + lane] = t21*(q[1400 + lane]*q[400 + lane] - t8) + t25*(t22 - t23) + t28*t30 + t28*t34 + t28*t37 + t28*t39 + t32*(-q[1000 + lane]*t31 + 2.0*q[1100 + lane]*q[400 + lane]) + t35*(2.0*t22 - 2.0*t23) + t38*(2.0*q[1400 + lane]*q[400 + lane] - 2.0*t8) + t7*(t0*t2 + t0*t4 + t5*t6)
+        g[100 + lane] = t21*(t42 - t43) + t25*(q[500 + lane]*q[600 + lane] - t44) + t32*(-q[300 + lane]*t47 + 2.0*q[500 + lane]*q[900 + lane]) + t34*t48 + t35*(2.0*q[500 + lane]*q[600 + lane] - 2.0*t44) + t37*t48 + t38*(2.0*t42 - 2.0*t43) + t39*t48 + t45*t46 + t7*(t2*t40 + t4*t40 + t41*t5)
+        g[200 + lane] = t21*(q[1300 + lane]*q[300 + lane] - t50) + t25*(t51 - t52) + t32*(q[300 + lane]*t56 - q[400 + lane]*t55) + t34*t57 + t35*(2.0*t51 - 2.0*t52) + t37*t57 + t38*(2.0*q[1300 + lane]*q[300 + lane] - 2.0*t50) + t39*t57 + t46*t54 + t7*(t2*t49 + t31*t5 + t4*t49)
+        g[300 + lane] = t21*(q[1300 + lane]*q[200 + lane] - t60) + t25*(q[200 + lane]*q[700 + lane] - t61) + t32*(-q[100 + lane]*t47 + 2.0*q[1000 + lane]*q[200 + lane]) + t34*t63 + t35*(2.0*q[200 + lane]*q[700 + lane] - 2.0*t61) + t37*t63 + t38*(2.0*q[1300 + lane]*q[200 + lane] - 2.0*t60) + t39*t63 + t46*t62 + t7*(t0*t5 + t58*t6 + t59*t6)
+        g[400 + lane] = t21*(t64 - t65) + t25*(t66 - t67) + t32*(q[0 + lane]*t47 - q[200 + lane]*t55) + t34*t69 + t35*(2.0*t66 - 2.0*t67) + t37*t69 + t38*(2.0*t64 - 2.0*t65) + t39*t69 + t46*t68 + t7*(t40*t5 + t41*t58 + t41*t59)
+        g[500 + lane] = t21*(q[100 + lane]*q[1200 + lane] - t70) + t25*(q[100 + lane]*q[600 + lane] - t71) + t32*(-q[0 + lane]*t56 + 2.0*q[100 + lane]*q[900 + lane]) + t34*t73 + t35*(2.0*q[100 + lane]*q[600 + lane] - 2.0*t71) + t37*t73 + t38*(2.0*q[100 + lane]*q[1200 + lane] - 2.0*t70) + t39*t73 + t46*t72 + t7*(t31*t58 + t31*t59 + t49*t5)
+        g[600 + lane] = t11*t25 + t35*t74
+        g[700 + lane] = t13*t25 + t35*t75
+        g[800 + lane] = t16*t25 + t35*t76
+        g[900 + lane] = t32*t74
+        g[1000 + lane] = t32*t75
+        g[1100 + lane] = t32*t76
+        g[1200 + lane] = t11*t21 + t38*t74
+        g[1300 + lane] = t13*t21 + t38*t75
+        g[1400 + lane] = t16*t21 + t38*t76
 
 cdef inline void _energy_hessian(const double* q, const double* P, double* g, double* H) noexcept nogil:
     # ∂W/∂q (15) and ∂²W/∂q² (15×15, row-major, symmetric); 2259 operations after CSE
@@ -1336,34 +1336,34 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
     cdef int lane
     for lane in range(4):
         t0 = (q[0 + lane]*q[0 + lane])
-        t1 = (q[4 + lane]*q[4 + lane])
-        t2 = (q[8 + lane]*q[8 + lane])
+        t1 = (q[100 + lane]*q[100 + lane])
+        t2 = (q[200 + lane]*q[200 + lane])
         t3 = ((1.0/2.0))*t0 + ((1.0/2.0))*t1 + ((1.0/2.0))*t2 + (-1.0/2.0)
         t4 = 2.0*P[0]
         t5 = t3*t4
-        t6 = (q[12 + lane]*q[12 + lane])
-        t7 = (q[16 + lane]*q[16 + lane])
-        t8 = (q[20 + lane]*q[20 + lane])
+        t6 = (q[300 + lane]*q[300 + lane])
+        t7 = (q[400 + lane]*q[400 + lane])
+        t8 = (q[500 + lane]*q[500 + lane])
         t9 = ((1.0/2.0))*t6 + ((1.0/2.0))*t7 + ((1.0/2.0))*t8 + (-1.0/2.0)
         t10 = 2.0*P[3]
         t11 = t10*t9
-        t12 = P[2]*q[12 + lane]
-        t13 = q[0 + lane]*q[12 + lane]
-        t14 = q[4 + lane]*q[16 + lane]
-        t15 = q[8 + lane]*q[20 + lane]
+        t12 = P[2]*q[300 + lane]
+        t13 = q[0 + lane]*q[300 + lane]
+        t14 = q[100 + lane]*q[400 + lane]
+        t15 = q[200 + lane]*q[500 + lane]
         t16 = t13 + t14 + t15
         t17 = 6.0/(P[4]*P[4])
-        t18 = q[52 + lane]*q[20 + lane]
-        t19 = q[56 + lane]*q[16 + lane] - t18
-        t20 = q[4 + lane]*q[20 + lane]
-        t21 = q[8 + lane]*q[16 + lane]
+        t18 = q[1300 + lane]*q[500 + lane]
+        t19 = q[1400 + lane]*q[400 + lane] - t18
+        t20 = q[100 + lane]*q[500 + lane]
+        t21 = q[200 + lane]*q[400 + lane]
         t22 = t20 - t21
-        t23 = q[0 + lane]*q[20 + lane]
-        t24 = q[8 + lane]*q[12 + lane] - t23
-        t25 = q[0 + lane]*q[16 + lane]
-        t26 = q[4 + lane]*q[12 + lane]
+        t23 = q[0 + lane]*q[500 + lane]
+        t24 = q[200 + lane]*q[300 + lane] - t23
+        t25 = q[0 + lane]*q[400 + lane]
+        t26 = q[100 + lane]*q[300 + lane]
         t27 = t25 - t26
-        t28 = q[24 + lane]*t22 + q[28 + lane]*t24 + q[32 + lane]*t27
+        t28 = q[600 + lane]*t22 + q[700 + lane]*t24 + q[800 + lane]*t27
         t29 = (t27*t27)
         t30 = (t22*t22)
         t31 = (t24*t24)
@@ -1371,20 +1371,20 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t33 = 1.0/((t32*t32*t32))
         t34 = P[3]*t33
         t35 = t28*t34
-        t36 = q[16 + lane]*q[32 + lane]
-        t37 = q[20 + lane]*q[28 + lane]
+        t36 = q[400 + lane]*q[800 + lane]
+        t37 = q[500 + lane]*q[700 + lane]
         t38 = t36 - t37
-        t39 = q[48 + lane]*t22 + q[52 + lane]*t24 + q[56 + lane]*t27
+        t39 = q[1200 + lane]*t22 + q[1300 + lane]*t24 + q[1400 + lane]*t27
         t40 = t34*t39
         t41 = 1.0/((t32*t32*t32*t32))
         t42 = 6.0*t27
-        t43 = -q[16 + lane]*t42 + 6.0*q[20 + lane]*t24
+        t43 = -q[400 + lane]*t42 + 6.0*q[500 + lane]*t24
         t44 = t41*t43
-        t45 = q[40 + lane]*t24 + q[44 + lane]*t27 + q[36 + lane]*t22
+        t45 = q[1000 + lane]*t24 + q[1100 + lane]*t27 + q[900 + lane]*t22
         t46 = (t45*t45)
         t47 = P[2]*t46
-        t48 = q[40 + lane]*q[20 + lane]
-        t49 = 2.0*q[44 + lane]*q[16 + lane] - 2.0*t48
+        t48 = q[1000 + lane]*q[500 + lane]
+        t49 = 2.0*q[1100 + lane]*q[400 + lane] - 2.0*t48
         t50 = P[2]*t33
         t51 = t45*t50
         t52 = ((1.0/2.0))*t44
@@ -1394,83 +1394,83 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t56 = t28*t55
         t57 = ((1.0/2.0))*t56
         t58 = P[1]*(t39*t39)
-        t59 = 2.0*q[56 + lane]*q[16 + lane] - 2.0*t18
+        t59 = 2.0*q[1400 + lane]*q[400 + lane] - 2.0*t18
         t60 = P[1]*t33
         t61 = t39*t60
         t62 = ((1.0/2.0))*t61
         t63 = t28*t44
         t64 = P[3]*t39
         t65 = P[2]*t16
-        t66 = q[48 + lane]*q[20 + lane]
-        t67 = q[56 + lane]*q[12 + lane]
+        t66 = q[1200 + lane]*q[500 + lane]
+        t67 = q[1400 + lane]*q[300 + lane]
         t68 = t66 - t67
-        t69 = q[12 + lane]*q[32 + lane]
-        t70 = q[20 + lane]*q[24 + lane] - t69
-        t71 = 6.0*q[20 + lane]
-        t72 = q[12 + lane]*t42 - t22*t71
+        t69 = q[300 + lane]*q[800 + lane]
+        t70 = q[500 + lane]*q[600 + lane] - t69
+        t71 = 6.0*q[500 + lane]
+        t72 = q[300 + lane]*t42 - t22*t71
         t73 = t41*t47
-        t74 = q[44 + lane]*q[12 + lane]
-        t75 = 2.0*q[20 + lane]*q[36 + lane] - 2.0*t74
+        t74 = q[1100 + lane]*q[300 + lane]
+        t75 = 2.0*q[500 + lane]*q[900 + lane] - 2.0*t74
         t76 = t41*t72
         t77 = ((1.0/2.0))*t53
-        t78 = 2.0*q[20 + lane]*q[24 + lane] - 2.0*t69
+        t78 = 2.0*q[500 + lane]*q[600 + lane] - 2.0*t69
         t79 = ((1.0/2.0))*t58
         t80 = 2.0*t66 - 2.0*t67
         t81 = t28*t64
-        t82 = q[48 + lane]*q[16 + lane]
-        t83 = q[52 + lane]*q[12 + lane] - t82
-        t84 = q[12 + lane]*q[28 + lane]
-        t85 = q[16 + lane]*q[24 + lane]
+        t82 = q[1200 + lane]*q[400 + lane]
+        t83 = q[1300 + lane]*q[300 + lane] - t82
+        t84 = q[300 + lane]*q[700 + lane]
+        t85 = q[400 + lane]*q[600 + lane]
         t86 = t84 - t85
         t87 = 6.0*t24
-        t88 = -q[12 + lane]*t87 + 6.0*q[16 + lane]*t22
-        t89 = q[16 + lane]*q[36 + lane]
-        t90 = q[40 + lane]*q[12 + lane]
+        t88 = -q[300 + lane]*t87 + 6.0*q[400 + lane]*t22
+        t89 = q[400 + lane]*q[900 + lane]
+        t90 = q[1000 + lane]*q[300 + lane]
         t91 = -2.0*t89 + 2.0*t90
         t92 = t41*t88
         t93 = 2.0*t84 - 2.0*t85
-        t94 = 2.0*q[52 + lane]*q[12 + lane] - 2.0*t82
+        t94 = 2.0*q[1300 + lane]*q[300 + lane] - 2.0*t82
         t95 = t10*t3
         t96 = 2.0*P[1]
         t97 = t9*t96
-        t98 = q[4 + lane]*q[56 + lane]
-        t99 = q[52 + lane]*q[8 + lane] - t98
-        t100 = q[4 + lane]*q[32 + lane]
-        t101 = q[8 + lane]*q[28 + lane] - t100
-        t102 = q[4 + lane]*t42 - q[8 + lane]*t87
-        t103 = q[4 + lane]*q[44 + lane]
-        t104 = 2.0*q[40 + lane]*q[8 + lane] - 2.0*t103
+        t98 = q[100 + lane]*q[1400 + lane]
+        t99 = q[1300 + lane]*q[200 + lane] - t98
+        t100 = q[100 + lane]*q[800 + lane]
+        t101 = q[200 + lane]*q[700 + lane] - t100
+        t102 = q[100 + lane]*t42 - q[200 + lane]*t87
+        t103 = q[100 + lane]*q[1100 + lane]
+        t104 = 2.0*q[1000 + lane]*q[200 + lane] - 2.0*t103
         t105 = t102*t41
-        t106 = 2.0*q[8 + lane]*q[28 + lane] - 2.0*t100
-        t107 = 2.0*q[52 + lane]*q[8 + lane] - 2.0*t98
-        t108 = q[0 + lane]*q[56 + lane]
-        t109 = q[48 + lane]*q[8 + lane]
+        t106 = 2.0*q[200 + lane]*q[700 + lane] - 2.0*t100
+        t107 = 2.0*q[1300 + lane]*q[200 + lane] - 2.0*t98
+        t108 = q[0 + lane]*q[1400 + lane]
+        t109 = q[1200 + lane]*q[200 + lane]
         t110 = t108 - t109
-        t111 = q[0 + lane]*q[32 + lane]
-        t112 = q[8 + lane]*q[24 + lane]
+        t111 = q[0 + lane]*q[800 + lane]
+        t112 = q[200 + lane]*q[600 + lane]
         t113 = t111 - t112
-        t114 = -q[0 + lane]*t42 + 6.0*q[8 + lane]*t22
-        t115 = q[8 + lane]*q[36 + lane]
-        t116 = q[0 + lane]*q[44 + lane]
+        t114 = -q[0 + lane]*t42 + 6.0*q[200 + lane]*t22
+        t115 = q[200 + lane]*q[900 + lane]
+        t116 = q[0 + lane]*q[1100 + lane]
         t117 = -2.0*t115 + 2.0*t116
         t118 = t114*t41
         t119 = 2.0*t111 - 2.0*t112
         t120 = 2.0*t108 - 2.0*t109
-        t121 = q[0 + lane]*q[52 + lane]
-        t122 = q[4 + lane]*q[48 + lane] - t121
-        t123 = q[0 + lane]*q[28 + lane]
-        t124 = q[4 + lane]*q[24 + lane] - t123
-        t125 = q[0 + lane]*t87 - 6.0*q[4 + lane]*t22
-        t126 = q[0 + lane]*q[40 + lane]
-        t127 = 2.0*q[4 + lane]*q[36 + lane] - 2.0*t126
+        t121 = q[0 + lane]*q[1300 + lane]
+        t122 = q[100 + lane]*q[1200 + lane] - t121
+        t123 = q[0 + lane]*q[700 + lane]
+        t124 = q[100 + lane]*q[600 + lane] - t123
+        t125 = q[0 + lane]*t87 - 6.0*q[100 + lane]*t22
+        t126 = q[0 + lane]*q[1000 + lane]
+        t127 = 2.0*q[100 + lane]*q[900 + lane] - 2.0*t126
         t128 = t125*t41
-        t129 = 2.0*q[4 + lane]*q[24 + lane] - 2.0*t123
-        t130 = 2.0*q[4 + lane]*q[48 + lane] - 2.0*t121
+        t129 = 2.0*q[100 + lane]*q[600 + lane] - 2.0*t123
+        t130 = 2.0*q[100 + lane]*q[1200 + lane] - 2.0*t121
         t131 = 2.0*t21
         t132 = 2.0*t20
         t133 = -t131 + t132
         t134 = 2.0*t23
-        t135 = 2.0*q[8 + lane]*q[12 + lane] - t134
+        t135 = 2.0*q[200 + lane]*q[300 + lane] - t134
         t136 = 2.0*t26
         t137 = 2.0*t25
         t138 = -t136 + t137
@@ -1487,7 +1487,7 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t149 = t10*t33
         t150 = P[0]*t54
         t151 = 8.0*t27
-        t152 = -q[16 + lane]*t151 + 8.0*q[20 + lane]*t24
+        t152 = -q[400 + lane]*t151 + 8.0*q[500 + lane]*t24
         t153 = 1.0/((t32*t32*t32*t32*t32))
         t154 = t153*t47
         t155 = t154*t43
@@ -1498,17 +1498,17 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t160 = t10*t39
         t161 = P[2]*t45
         t162 = t161*t44
-        t163 = q[16 + lane]*t12
+        t163 = q[400 + lane]*t12
         t164 = q[0 + lane]*t4
         t165 = t34*t38
         t166 = t19*t34
-        t167 = q[20 + lane]*q[36 + lane] - t74
+        t167 = q[500 + lane]*q[900 + lane] - t74
         t168 = P[3]*t63
         t169 = t28*t76
         t170 = P[3]*t19
         t171 = t38*t64
         t172 = t44*t64
-        t173 = q[12 + lane]*t151 - 8.0*q[20 + lane]*t22
+        t173 = q[300 + lane]*t151 - 8.0*q[500 + lane]*t22
         t174 = t161*t49
         t175 = t158*t173
         t176 = P[0]*t78
@@ -1517,71 +1517,71 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t179 = t156*t80
         t180 = ((1.0/2.0))*t157
         t181 = 3.0*t41
-        t182 = q[12 + lane]*t181
-        t183 = q[16 + lane]*t182
+        t182 = q[300 + lane]*t181
+        t183 = q[400 + lane]*t182
         t184 = t41*t46
         t185 = 6.0*t184
         t186 = t41*t81
-        t187 = q[12 + lane]*t186
+        t187 = q[300 + lane]*t186
         t188 = -t89 + t90
         t189 = t170*t28
         t190 = 8.0*t24
-        t191 = -q[12 + lane]*t190 + 8.0*q[16 + lane]*t22
+        t191 = -q[300 + lane]*t190 + 8.0*q[400 + lane]*t22
         t192 = t158*t191
         t193 = t28*t92
         t194 = P[0]*t93
         t195 = t156*t94
-        t196 = q[20 + lane]*t182
+        t196 = q[500 + lane]*t182
         t197 = 6.0*t14
         t198 = 6.0*t15
         t199 = t197 + t198
-        t200 = q[40 + lane]*q[8 + lane] - t103
+        t200 = q[1000 + lane]*q[200 + lane] - t103
         t201 = t199*t41
-        t202 = q[4 + lane]*t151 - q[8 + lane]*t190
+        t202 = q[100 + lane]*t151 - q[200 + lane]*t190
         t203 = t158*t202
         t204 = t105*t28
         t205 = P[0]*t106
         t206 = t107*t156
-        t207 = q[56 + lane]*t35
-        t208 = q[56 + lane]*t61
-        t209 = q[32 + lane]*t56
-        t210 = q[32 + lane]*t40
-        t211 = 6.0*q[4 + lane]*q[12 + lane] - 12.0*t25
+        t207 = q[1400 + lane]*t35
+        t208 = q[1400 + lane]*t61
+        t209 = q[800 + lane]*t56
+        t210 = q[800 + lane]*t40
+        t211 = 6.0*q[100 + lane]*q[300 + lane] - 12.0*t25
         t212 = -t115 + t116
         t213 = t211*t41
         t214 = 2.0*t51
-        t215 = q[44 + lane]*t214
-        t216 = -q[0 + lane]*t151 + 8.0*q[8 + lane]*t22
+        t215 = q[1100 + lane]*t214
+        t216 = -q[0 + lane]*t151 + 8.0*q[200 + lane]*t22
         t217 = t158*t216
         t218 = t118*t28
         t219 = P[0]*t119
         t220 = t120*t156
-        t221 = q[8 + lane]*q[12 + lane]
-        t222 = 6.0*q[8 + lane]*q[12 + lane] - 12.0*t23
-        t223 = q[4 + lane]*q[36 + lane] - t126
+        t221 = q[200 + lane]*q[300 + lane]
+        t222 = 6.0*q[200 + lane]*q[300 + lane] - 12.0*t23
+        t223 = q[100 + lane]*q[900 + lane] - t126
         t224 = t222*t41
-        t225 = q[52 + lane]*t35
-        t226 = q[52 + lane]*t61
-        t227 = q[28 + lane]*t56
-        t228 = q[28 + lane]*t40
-        t229 = q[40 + lane]*t214
-        t230 = q[0 + lane]*t190 - 8.0*q[4 + lane]*t22
+        t225 = q[1300 + lane]*t35
+        t226 = q[1300 + lane]*t61
+        t227 = q[700 + lane]*t56
+        t228 = q[700 + lane]*t40
+        t229 = q[1000 + lane]*t214
+        t230 = q[0 + lane]*t190 - 8.0*q[100 + lane]*t22
         t231 = t158*t230
         t232 = t128*t28
         t233 = P[0]*t129
         t234 = t130*t156
         t235 = P[0]*t177
-        t236 = q[20 + lane]*t56
-        t237 = q[20 + lane]*t40
-        t238 = q[16 + lane]*t56
-        t239 = q[16 + lane]*t40
-        t240 = q[20 + lane]*t214
-        t241 = q[16 + lane]*t214
+        t236 = q[500 + lane]*t56
+        t237 = q[500 + lane]*t40
+        t238 = q[400 + lane]*t56
+        t239 = q[400 + lane]*t40
+        t240 = q[500 + lane]*t214
+        t241 = q[400 + lane]*t214
         t242 = t156*t52
-        t243 = q[20 + lane]*t35
-        t244 = q[20 + lane]*t61
-        t245 = q[16 + lane]*t35
-        t246 = q[16 + lane]*t61
+        t243 = q[500 + lane]*t35
+        t244 = q[500 + lane]*t61
+        t245 = q[400 + lane]*t35
+        t246 = q[400 + lane]*t61
         t247 = 6.0*t6
         t248 = -t141 - t247
         t249 = t50*t75
@@ -1592,8 +1592,8 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t254 = t153*t72
         t255 = t173*t254
         t256 = t161*t75
-        t257 = q[16 + lane]*q[20 + lane]
-        t258 = q[4 + lane]*q[8 + lane]
+        t257 = q[400 + lane]*q[500 + lane]
+        t258 = q[100 + lane]*q[200 + lane]
         t259 = t34*t68
         t260 = t34*t70
         t261 = P[3]*t68
@@ -1607,7 +1607,7 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t269 = ((1.0/2.0))*t179
         t270 = ((1.0/2.0))*t76
         t271 = t181*t257
-        t272 = q[16 + lane]*t71
+        t272 = q[400 + lane]*t71
         t273 = 6.0*t25 - 12.0*t26
         t274 = t273*t41
         t275 = t261*t28
@@ -1616,22 +1616,22 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t278 = t198 + t277
         t279 = t278*t41
         t280 = t216*t254
-        t281 = q[48 + lane]*t35
-        t282 = q[48 + lane]*t61
-        t283 = q[24 + lane]*t56
-        t284 = q[24 + lane]*t40
-        t285 = 6.0*q[8 + lane]*q[16 + lane] - 12.0*t20
+        t281 = q[1200 + lane]*t35
+        t282 = q[1200 + lane]*t61
+        t283 = q[600 + lane]*t56
+        t284 = q[600 + lane]*t40
+        t285 = 6.0*q[200 + lane]*q[400 + lane] - 12.0*t20
         t286 = t285*t41
-        t287 = q[36 + lane]*t214
+        t287 = q[900 + lane]*t214
         t288 = t230*t254
         t289 = P[0]*t268
-        t290 = q[12 + lane]*t56
-        t291 = q[12 + lane]*t40
+        t290 = q[300 + lane]*t56
+        t291 = q[300 + lane]*t40
         t292 = 2.0*t33*t45
         t293 = t12*t292
         t294 = t156*t270
-        t295 = q[12 + lane]*t35
-        t296 = q[12 + lane]*t61
+        t295 = q[300 + lane]*t35
+        t296 = q[300 + lane]*t61
         t297 = -t140 - t247
         t298 = t50*t91
         t299 = t297*t41
@@ -1677,8 +1677,8 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t339 = t202*t338
         t340 = t104*t161
         t341 = P[2]*q[0 + lane]
-        t342 = q[4 + lane]*t341
-        t343 = q[12 + lane]*t96
+        t342 = q[100 + lane]*t341
+        t343 = q[300 + lane]*t96
         t344 = t101*t34
         t345 = t34*t99
         t346 = P[3]*t204
@@ -1692,24 +1692,24 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t354 = ((1.0/2.0))*t206
         t355 = ((1.0/2.0))*t105
         t356 = q[0 + lane]*t181
-        t357 = q[4 + lane]*t356
+        t357 = q[100 + lane]*t356
         t358 = 6.0*t186
         t359 = q[0 + lane]*t358
-        t360 = q[8 + lane]*t341
+        t360 = q[200 + lane]*t341
         t361 = t230*t338
-        t362 = q[8 + lane]*t356
+        t362 = q[200 + lane]*t356
         t363 = P[0]*t353
-        t364 = q[8 + lane]*t56
-        t365 = q[8 + lane]*t40
-        t366 = q[4 + lane]*t56
-        t367 = q[4 + lane]*t40
-        t368 = q[8 + lane]*t214
-        t369 = q[4 + lane]*t214
+        t364 = q[200 + lane]*t56
+        t365 = q[200 + lane]*t40
+        t366 = q[100 + lane]*t56
+        t367 = q[100 + lane]*t40
+        t368 = q[200 + lane]*t214
+        t369 = q[100 + lane]*t214
         t370 = t156*t355
-        t371 = q[8 + lane]*t35
-        t372 = q[8 + lane]*t61
-        t373 = q[4 + lane]*t35
-        t374 = q[4 + lane]*t61
+        t371 = q[200 + lane]*t35
+        t372 = q[200 + lane]*t61
+        t373 = q[100 + lane]*t35
+        t374 = q[100 + lane]*t61
         t375 = 6.0*t0
         t376 = -t331 - t375
         t377 = t117*t50
@@ -1764,23 +1764,23 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         t426 = t133*t147
         t427 = t135*t147
         g[0 + lane] = t17*(q[0 + lane]*t11 + q[0 + lane]*t5 + t12*t16) + t19*t35 + t38*t40 + t44*t47 + t49*t51 + t52*t53 + t52*t58 + t54*t57 + t59*t62 + t63*t64
-        g[4 + lane] = t17*(q[4 + lane]*t11 + q[4 + lane]*t5 + q[16 + lane]*t65) + t35*t68 + t40*t70 + t51*t75 + t57*t78 + t62*t80 + t72*t73 + t76*t77 + t76*t79 + t76*t81
-        g[8 + lane] = t17*(q[8 + lane]*t11 + q[8 + lane]*t5 + q[20 + lane]*t65) + t35*t83 + t40*t86 + t51*t91 + t57*t93 + t62*t94 + t73*t88 + t77*t92 + t79*t92 + t81*t92
-        g[12 + lane] = t101*t40 + t102*t73 + t104*t51 + t105*t77 + t105*t79 + t105*t81 + t106*t57 + t107*t62 + t17*(q[0 + lane]*t65 + q[12 + lane]*t95 + q[12 + lane]*t97) + t35*t99
-        g[16 + lane] = t110*t35 + t113*t40 + t114*t73 + t117*t51 + t118*t77 + t118*t79 + t118*t81 + t119*t57 + t120*t62 + t17*(q[4 + lane]*t65 + q[16 + lane]*t95 + q[16 + lane]*t97)
-        g[20 + lane] = t122*t35 + t124*t40 + t125*t73 + t127*t51 + t128*t77 + t128*t79 + t128*t81 + t129*t57 + t130*t62 + t17*(q[8 + lane]*t65 + q[20 + lane]*t95 + q[20 + lane]*t97)
-        g[24 + lane] = t133*t57 + t22*t40
-        g[28 + lane] = t135*t57 + t24*t40
-        g[32 + lane] = t138*t57 + t27*t40
-        g[36 + lane] = t133*t51
-        g[40 + lane] = t135*t51
-        g[44 + lane] = t138*t51
-        g[48 + lane] = t133*t62 + t22*t35
-        g[52 + lane] = t135*t62 + t24*t35
-        g[56 + lane] = t138*t62 + t27*t35
-        H[0 + lane] = t10*t19*t63 + t142*t73 + t143*(q[44 + lane]*q[16 + lane] - t48) + t144*t77 + t144*t79 + t144*t81 + t146*t38 + t148*t19 + t149*t19*t38 + t150*t63 + t152*t155 + t157*t44 + t159*t77 + t159*t79 + t159*t81 + t160*t38*t44 + 2.0*t162*t49 + t17*(P[2]*t6 + t0*t4 + t139)
-        H[4 + lane] = H[60 + lane] = 6.0*q[16 + lane]*t187 + t143*t167 + t146*t70 + t148*t68 + t155*t173 + t162*t75 + t163*t185 + t165*t68 + t166*t70 + t168*t68 + t169*t170 + t169*t178 + t17*(q[4 + lane]*t164 + t163) + t171*t76 + t172*t70 + t174*t76 + t175*t77 + t175*t79 + t175*t81 + t176*t177 + t179*t52 + t180*t76 + t183*t53 + t183*t58
-        H[8 + lane] = H[120 + lane] = t12*t184*t71 + t143*t188 + t146*t86 + t148*t83 + t155*t191 + t162*t91 + t165*t83 + t166*t86 + t168*t83 + t17*(q[8 + lane]*t164 + q[20 + lane]*t12) + t171*t92 + t172*t86 + t174*t92 + t177*t194 + t178*t193 + t180*t92 + t187*t71 + t189*t92 + t192*t77 + t192*t79 + t192*t81 + t195*t52 + t196*t53 + t196*t58
+        g[100 + lane] = t17*(q[100 + lane]*t11 + q[100 + lane]*t5 + q[400 + lane]*t65) + t35*t68 + t40*t70 + t51*t75 + t57*t78 + t62*t80 + t72*t73 + t76*t77 + t76*t79 + t76*t81
+        g[200 + lane] = t17*(q[200 + lane]*t11 + q[200 + lane]*t5 + q[500 + lane]*t65) + t35*t83 + t40*t86 + t51*t91 + t57*t93 + t62*t94 + t73*t88 + t77*t92 + t79*t92 + t81*t92
+        g[300 + lane] = t101*t40 + t102*t73 + t104*t51 + t105*t77 + t105*t79 + t105*t81 + t106*t57 + t107*t62 + t17*(q[0 + lane]*t65 + q[300 + lane]*t95 + q[300 + lane]*t97) + t35*t99
+        g[400 + lane] = t110*t35 + t113*t40 + t114*t73 + t117*t51 + t118*t77 + t118*t79 + t118*t81 + t119*t57 + t120*t62 + t17*(q[100 + lane]*t65 + q[400 + lane]*t95 + q[400 + lane]*t97)
+        g[500 + lane] = t122*t35 + t124*t40 + t125*t73 + t127*t51 + t128*t77 + t128*t79 + t128*t81 + t129*t57 + t130*t62 + t17*(q[200 + lane]*t65 + q[500 + lane]*t95 + q[500 + lane]*t97)
+        g[600 + lane] = t133*t57 + t22*t40
+        g[700 + lane] = t135*t57 + t24*t40
+        g[800 + lane] = t138*t57 + t27*t40
+        g[900 + lane] = t133*t51
+        g[1000 + lane] = t135*t51
+        g[1100 + lane] = t138*t51
+        g[1200 + lane] = t133*t62 + t22*t35
+        g[1300 + lane] = t135*t62 + t24*t35
+        g[1400 + lane] = t138*t62 + t27*t35
+        H[0 + lane] = t10*t19*t63 + t142*t73 + t143*(q[1100 + lane]*q[400 + lane] - t48) + t144*t77 + t144*t79 + t144*t81 + t146*t38 + t148*t19 + t149*t19*t38 + t150*t63 + t152*t155 + t157*t44 + t159*t77 + t159*t79 + t159*t81 + t160*t38*t44 + 2.0*t162*t49 + t17*(P[2]*t6 + t0*t4 + t139)
+        H[4 + lane] = H[60 + lane] = 6.0*q[400 + lane]*t187 + t143*t167 + t146*t70 + t148*t68 + t155*t173 + t162*t75 + t163*t185 + t165*t68 + t166*t70 + t168*t68 + t169*t170 + t169*t178 + t17*(q[100 + lane]*t164 + t163) + t171*t76 + t172*t70 + t174*t76 + t175*t77 + t175*t79 + t175*t81 + t176*t177 + t179*t52 + t180*t76 + t183*t53 + t183*t58
+        H[8 + lane] = H[120 + lane] = t12*t184*t71 + t143*t188 + t146*t86 + t148*t83 + t155*t191 + t162*t91 + t165*t83 + t166*t86 + t168*t83 + t17*(q[200 + lane]*t164 + q[500 + lane]*t12) + t171*t92 + t172*t86 + t174*t92 + t177*t194 + t178*t193 + t180*t92 + t187*t71 + t189*t92 + t192*t77 + t192*t79 + t192*t81 + t195*t52 + t196*t53 + t196*t58
         H[12 + lane] = H[180 + lane] = t101*t146 + t101*t166 + t101*t172 + t104*t162 + t105*t171 + t105*t174 + t105*t180 + t105*t189 + t143*t200 + t148*t99 + t155*t202 + t165*t99 + t168*t99 + t17*(P[2]*t13 + t10*t13 + t65) + t177*t205 + t178*t204 + t199*t73 + t201*t77 + t201*t79 + t201*t81 + t203*t77 + t203*t79 + t203*t81 + t206*t52
         H[16 + lane] = H[240 + lane] = t110*t148 + t110*t165 + t110*t168 + t113*t146 + t113*t166 + t113*t172 + t117*t162 + t118*t171 + t118*t174 + t118*t180 + t118*t189 + t143*t212 + t155*t216 + t17*(P[3]*t137 + P[2]*t26) + t177*t219 + t178*t218 + t207 + t208 + t209 + t210 + t211*t73 + t213*t77 + t213*t79 + t213*t81 + t215 + t217*t77 + t217*t79 + t217*t81 + t220*t52
         H[20 + lane] = H[300 + lane] = t122*t148 + t122*t165 + t122*t168 + t124*t146 + t124*t166 + t124*t172 + t127*t162 + t128*t171 + t128*t174 + t128*t180 + t128*t189 + t143*t223 + t155*t230 + t17*(P[3]*t134 + P[2]*t221) + t177*t233 + t178*t232 + t222*t73 + t224*t77 + t224*t79 + t224*t81 - t225 - t226 - t227 - t228 - t229 + t231*t77 + t231*t79 + t231*t81 + t234*t52
@@ -1821,8 +1821,8 @@ cdef inline void _energy_hessian_lanes(const_double_restrict q, const_double_res
         H[172 + lane] = H[788 + lane] = t135*t328 + t24*t301 + t24*t306 + t24*t310 + t295 + t296
         H[176 + lane] = H[848 + lane] = t138*t328 + t27*t301 + t27*t306 + t27*t310
         H[192 + lane] = t10*t204*t99 + t101*t105*t160 + t101*t149*t99 + t101*t335 + t105*t206 + 2.0*t105*t340 + t17*(P[2]*t0 + t329 + t6*t96) + t200*t333 + t202*t337 + t204*t205 + t332*t73 + t334*t77 + t334*t79 + t334*t81 + t336*t99 + t339*t77 + t339*t79 + t339*t81
-        H[196 + lane] = H[252 + lane] = q[4 + lane]*t359 + t110*t336 + t110*t344 + t110*t346 + t113*t335 + t113*t345 + t113*t347 + t117*t350 + t118*t340 + t118*t349 + t118*t354 + t17*(q[16 + lane]*t343 + t342) + t185*t342 + t212*t333 + t216*t337 + t218*t348 + t218*t352 + t219*t353 + t220*t355 + t351*t77 + t351*t79 + t351*t81 + t357*t53 + t357*t58
-        H[200 + lane] = H[312 + lane] = q[8 + lane]*t359 + t122*t336 + t122*t344 + t122*t346 + t124*t335 + t124*t345 + t124*t347 + t127*t350 + t128*t340 + t128*t349 + t128*t354 + t17*(q[20 + lane]*t343 + t360) + t185*t360 + t223*t333 + t230*t337 + t232*t348 + t232*t352 + t233*t353 + t234*t355 + t361*t77 + t361*t79 + t361*t81 + t362*t53 + t362*t58
+        H[196 + lane] = H[252 + lane] = q[100 + lane]*t359 + t110*t336 + t110*t344 + t110*t346 + t113*t335 + t113*t345 + t113*t347 + t117*t350 + t118*t340 + t118*t349 + t118*t354 + t17*(q[400 + lane]*t343 + t342) + t185*t342 + t212*t333 + t216*t337 + t218*t348 + t218*t352 + t219*t353 + t220*t355 + t351*t77 + t351*t79 + t351*t81 + t357*t53 + t357*t58
+        H[200 + lane] = H[312 + lane] = q[200 + lane]*t359 + t122*t336 + t122*t344 + t122*t346 + t124*t335 + t124*t345 + t124*t347 + t127*t350 + t128*t340 + t128*t349 + t128*t354 + t17*(q[500 + lane]*t343 + t360) + t185*t360 + t223*t333 + t230*t337 + t232*t348 + t232*t352 + t233*t353 + t234*t355 + t361*t77 + t361*t79 + t361*t81 + t362*t53 + t362*t58
         H[204 + lane] = H[372 + lane] = t133*t363 + t22*t335 + t22*t345 + t22*t347
         H[208 + lane] = H[432 + lane] = t135*t363 + t24*t335 + t24*t345 + t24*t347 + t364 + t365
         H[212 + lane] = H[492 + lane] = t138*t363 + t27*t335 + t27*t345 + t27*t347 - t366 - t367
@@ -2187,127 +2187,166 @@ cdef inline void _load16(double a, double b, double* out) noexcept nogil:
     out[15] = t6
 
 
-cdef void _element(const double* e, const double* A, const double* wA, int n1,
-                   const double* B, const double* wB, int n2, const double* P, int mode,
-                   double* U, double* Q, double* K) noexcept nogil:
+cdef void _element_any(const double* e, const double* A, const double* wA, int n1,
+                       const double* B, const double* wB, int n2, const double* P, int mode,
+                       double* U, double* Q, double* K) noexcept nogil:
     # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
     # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
-    # The points are taken 4 at a time (the _lanes kernels, [slot][lane]).
-    cdef double T[360]   # [o2][i][g2][c]: e contracted along p2
-    cdef double S[360]   # [o2][i][g2][c]: point forces contracted along p1
-    cdef double g[15]
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
     cdef double acc[12]
-    cdef double qb[60]   # [slot][lane]: q at the points of a batch
-    cdef double gb[60]
-    cdef double Wb[4]
-    cdef int npts = n1 * n2, p0, pt, lane, step = 4
+    cdef int npts = n1 * n2, npad, p0, pt, lane, r
     cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, nk
-    cdef int o, i, j, c, cc, g1, g2, d, dd, k, l, idx
+    cdef double w, s
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(n1):
+        for g2 in range(n2):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = n1 - 1
+        gi2[pt] = n2 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
-            for g2 in range(n2):
-                for c in range(3):
+            r = o * 4 + i
+            for g1 in range(n1):
+                s = A[(o * n1 + g1) * 4 + i]
+                for g2 in range(n2):
+                    Ax[r * 100 + g1 * n2 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(n2):
                     s = 0.0
                     for j in range(4):
                         s = s + B[(o * n2 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[((o * 4 + i) * 10 + g2) * 3 + c] = s
+                    T[r * 10 + g2] = s
+                for g1 in range(n1):
+                    for g2 in range(n2):
+                        Tx[r * 100 + g1 * n2 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
     if mode == 0:
-        U[0] = 0.0
-    else:
-        memset(S, 0, sizeof(S))
-    if mode == 2:
-        memset(Kl, 0, sizeof(Kl))
-    p0 = 0
-    while p0 < npts:
-        # a batch's last points repeat the element's last one (their results are not used)
-        for lane in range(step):
-            pt = min(p0 + lane, npts - 1)
-            g1 = pt // n2
-            g2 = pt - g1 * n2
-            for c in range(3):
-                s = 0.0
-                for i in range(4):
-                    s = s + A[(1 * n1 + g1) * 4 + i] * T[((0 * 4 + i) * 10 + g2) * 3 + c]
-                qb[(0 + c) * 4 + lane] = s
-                s = 0.0
-                for i in range(4):
-                    s = s + A[(0 * n1 + g1) * 4 + i] * T[((1 * 4 + i) * 10 + g2) * 3 + c]
-                qb[(3 + c) * 4 + lane] = s
-                s = 0.0
-                for i in range(4):
-                    s = s + A[(2 * n1 + g1) * 4 + i] * T[((0 * 4 + i) * 10 + g2) * 3 + c]
-                qb[(6 + c) * 4 + lane] = s
-                s = 0.0
-                for i in range(4):
-                    s = s + A[(1 * n1 + g1) * 4 + i] * T[((1 * 4 + i) * 10 + g2) * 3 + c]
-                qb[(9 + c) * 4 + lane] = s
-                s = 0.0
-                for i in range(4):
-                    s = s + A[(0 * n1 + g1) * 4 + i] * T[((2 * 4 + i) * 10 + g2) * 3 + c]
-                qb[(12 + c) * 4 + lane] = s
-        if mode == 0:
-            _energy_density_lanes(qb, P, Wb)
-        elif mode == 1:
-            _energy_gradient_lanes(qb, P, gb)
-        else:
-            _energy_hessian_lanes(qb, P, gb, Hb)
-        for lane in range(min(step, npts - p0)):
-            pt = p0 + lane
-            g1 = pt // n2
-            g2 = pt - g1 * n2
-            w = wA[g1] * wB[g2]
-            if mode == 0:
-                U[0] = U[0] + w * Wb[lane]
-                continue
-            for i in range(15):
-                g[i] = gb[i * 4 + lane]
-            for i in range(4):
-                for c in range(3):
-                    S[((0 * 4 + i) * 10 + g2) * 3 + c] += w * A[(1 * n1 + g1) * 4 + i] * g[0 + c]
-                    S[((1 * 4 + i) * 10 + g2) * 3 + c] += w * A[(0 * n1 + g1) * 4 + i] * g[3 + c]
-                    S[((0 * 4 + i) * 10 + g2) * 3 + c] += w * A[(2 * n1 + g1) * 4 + i] * g[6 + c]
-                    S[((1 * 4 + i) * 10 + g2) * 3 + c] += w * A[(1 * n1 + g1) * 4 + i] * g[9 + c]
-                    S[((2 * 4 + i) * 10 + g2) * 3 + c] += w * A[(0 * n1 + g1) * 4 + i] * g[12 + c]
-            if mode != 2:
-                continue
-            for i in range(4):
-                for j in range(4):
-                    N[0 + 4 * i + j] = A[(1 * n1 + g1) * 4 + i] * B[(0 * n2 + g2) * 4 + j]
-                    N[16 + 4 * i + j] = A[(0 * n1 + g1) * 4 + i] * B[(1 * n2 + g2) * 4 + j]
-                    N[32 + 4 * i + j] = A[(2 * n1 + g1) * 4 + i] * B[(0 * n2 + g2) * 4 + j]
-                    N[48 + 4 * i + j] = A[(1 * n1 + g1) * 4 + i] * B[(1 * n2 + g2) * 4 + j]
-                    N[64 + 4 * i + j] = A[(0 * n1 + g1) * 4 + i] * B[(2 * n2 + g2) * 4 + j]
-            # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
-            # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
-            for d in range(5):
-                for l in range(16):
-                    HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
-            # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
-            for k in range(16):
-                for idx in range(96):
-                    Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
-        p0 += step
-    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
         return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * n1 + g1) * 4 + i] * B[(0 * n2 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * n1 + g1) * 4 + i] * B[(1 * n2 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * n1 + g1) * 4 + i] * B[(0 * n2 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * n1 + g1) * 4 + i] * B[(1 * n2 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * n1 + g1) * 4 + i] * B[(2 * n2 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
+                for k in range(16):
+                    for idx in range(96):
+                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(n2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, n1):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(n2):
+                    S[r + g2] += Px[g1 * n2 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(n2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, n1):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(n2):
+                    S[r + g2] += Px[g1 * n2 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(n2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, n1):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(n2):
+                    S[r + g2] += Px[g1 * n2 + g2]
     # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
     # is a chain of dependent additions, which left this short loop a third of the force's time)
     for i in range(4):
@@ -2318,7 +2357,7 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 for j in range(4):
                     s = B[(o * n2 + g2) * 4 + j]
                     for c in range(3):
-                        acc[3 * j + c] += s * S[((o * 4 + i) * 10 + g2) * 3 + c]
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
         for j in range(12):
             Q[12 * i + j] = acc[j]
     if mode == 2:
@@ -2333,6 +2372,392 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
                 K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
                 K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
                 K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_5x5(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 5 * 5, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(5):
+        for g2 in range(5):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 5 - 1
+        gi2[pt] = 5 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(5):
+                s = A[(o * 5 + g1) * 4 + i]
+                for g2 in range(5):
+                    Ax[r * 100 + g1 * 5 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(5):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 5 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(5):
+                    for g2 in range(5):
+                        Tx[r * 100 + g1 * 5 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 5 + g1) * 4 + i] * B[(0 * 5 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 5 + g1) * 4 + i] * B[(1 * 5 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 5 + g1) * 4 + i] * B[(0 * 5 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 5 + g1) * 4 + i] * B[(1 * 5 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 5 + g1) * 4 + i] * B[(2 * 5 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
+                for k in range(16):
+                    for idx in range(96):
+                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(5):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 5):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(5):
+                    S[r + g2] += Px[g1 * 5 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(5):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 5):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(5):
+                    S[r + g2] += Px[g1 * 5 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(5):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 5):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(5):
+                    S[r + g2] += Px[g1 * 5 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(5):
+                for j in range(4):
+                    s = B[(o * 5 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_4x4(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 4 * 4, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(4):
+        for g2 in range(4):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 4 - 1
+        gi2[pt] = 4 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(4):
+                s = A[(o * 4 + g1) * 4 + i]
+                for g2 in range(4):
+                    Ax[r * 100 + g1 * 4 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(4):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 4 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(4):
+                    for g2 in range(4):
+                        Tx[r * 100 + g1 * 4 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 4 + g1) * 4 + i] * B[(0 * 4 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 4 + g1) * 4 + i] * B[(1 * 4 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 4 + g1) * 4 + i] * B[(0 * 4 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 4 + g1) * 4 + i] * B[(1 * 4 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 4 + g1) * 4 + i] * B[(2 * 4 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
+                for k in range(16):
+                    for idx in range(96):
+                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(4):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 4):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(4):
+                    S[r + g2] += Px[g1 * 4 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(4):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 4):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(4):
+                    S[r + g2] += Px[g1 * 4 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(4):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 4):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(4):
+                    S[r + g2] += Px[g1 * 4 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(4):
+                for j in range(4):
+                    s = B[(o * 4 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+
+cdef void _element(const double* e, const double* A, const double* wA, int n1,
+                   const double* B, const double* wB, int n2, const double* P, int mode,
+                   double* U, double* Q, double* K) noexcept nogil:
+    # One element (see element_body), through the loop compiled for its rule where there is one.
+    if n1 == 5 and n2 == 5:
+        _element_5x5(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 4 and n2 == 4:
+        _element_4x4(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    _element_any(e, A, wA, n1, B, wB, n2, P, mode, U, Q, K)
 
 
 # The element loop and the pointwise kernels as C functions, for the compiled step (ancf.stepper)

@@ -205,8 +205,7 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
 # precision. LAPACK's ?tbsv calls a BLAS dot or axpy per column (on a band of a few dozen that
 # call cost more than its arithmetic: a tenth of the strip's run under perf), and OpenBLAS's
 # sgemv and strsv by blocks of 64 columns swept a wide factor at a third of this rate
-# (bench/README.md). Sixteen partial sums make the dot products vector instructions (a single
-# running sum is a chain of dependent additions).
+# (bench/README.md). Sixteen partial sums make the dot products vector instructions.
 cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
     """x = U⁻ᵀ x."""
     cdef Py_ssize_t i, j, i0, l
@@ -223,12 +222,15 @@ cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) 
             for l in range(16):
                 acc[l] = acc[l] + col[i + l] * x[i + l]
             i = i + 16
-        s = 0.0
-        while i < j:
-            s = s + col[i] * x[i]
+        l = 0
+        while i < j:                    # (the rest into the partial sums too)
+            acc[l] = acc[l] + col[i] * x[i]
             i = i + 1
-        for l in range(16):
-            s = s + acc[l]
+            l = l + 1
+        # summed as a tree: a running sum of the sixteen would be a chain of dependent
+        # additions, longer than the column's own arithmetic
+        s = ((((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])))
+             + (((acc[8] + acc[9]) + (acc[10] + acc[11])) + ((acc[12] + acc[13]) + (acc[14] + acc[15]))))
         x[j] = (x[j] - s) / col[j]
 
 
