@@ -244,7 +244,7 @@ class PlateModel:
         """Kinetic, strain and external (dead-load potential) energy; from the compiled
         `stepper` of this plate when given (the same sums, without the Python)."""
         if stepper is not None:
-            return dict(zip(("kinetic", "strain", "external"), stepper.plate_energies(u, v)))
+            return dict(zip(("kinetic", "strain", "external"), stepper.energies(u, v)))
         return {"kinetic": 0.5 * float(v @ (self.M @ v)), "strain": self.strain_energy(u),
                 "external": -float(self.F @ (u - self.u0()))}
 

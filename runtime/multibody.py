@@ -310,13 +310,14 @@ class Mechanism:
         ints = lambda x: np.ascontiguousarray(x, dtype=np.int64).reshape(-1)  # noqa: E731
         L.update(
             nb=self.n - self.n_plate, m=self.m, gravity=tuple(self.plate.gravity),
-            kernels=[(getattr(mk, "BODY_INERTIA" + mk.ORIENTATION_SUFFIXES[k].upper()),
-                      getattr(mk, "JOINT" + mk.ORIENTATION_SUFFIXES[k].upper())) for k in kinds],
+            kernels=[tuple(getattr(mk, name + mk.ORIENTATION_SUFFIXES[k].upper())
+                           for name in ("BODY_INERTIA", "JOINT", "BODY_FRAME")) for k in kinds],
             joint_rows=mk.JOINT_ROWS, orientation_size=max(mk.ORIENTATION_SIZES.values()),
             bstart=ints(self._start), bsize=ints([3 + o.n for o in self._kind]),
             bkind=ints([kinds.index(b.orientation) for b in self.bodies]),
             bmass=np.array([b.mass for b in self.bodies], float),
             binertia=np.array([b.inertia for b in self.bodies], float).reshape(-1, 3),
+            bposition=np.array([b.position for b in self.bodies], float).reshape(-1, 3),
             bnormalised=ints(self._normalised), norm_row=ints(self._norm_rows),
             jel=ints([j.element for j in self._joints]), jbody=ints([j.body for j in self._joints]),
             jat=ints([j.at[0] for j in self._joints]), jnrows=ints([len(j.rows) for j in self._joints]),
@@ -354,7 +355,11 @@ class Mechanism:
         return sol[:self.n], sol[self.n:], res.power
 
     def energies(self, q, v, stepper=None):
-        e = self.plate.energies(q[:self.n_plate], v[:self.n_plate], stepper)
+        """Kinetic, strain and external (dead-load potential) energy of the plate and the
+        bodies; from the compiled `stepper` of this system when given (the same sums)."""
+        if stepper is not None:
+            return dict(zip(("kinetic", "strain", "external"), stepper.energies(q, v)))
+        e = self.plate.energies(q[:self.n_plate], v[:self.n_plate])
         A = np.empty((3, 3))
         g = self.plate.gravity
         for k, (b, o) in enumerate(zip(self.bodies, self._kind)):

@@ -39,6 +39,7 @@ ctypedef void (*element_fn)(const double*, const double*, const double*, int, co
 ctypedef void (*body_fn)(const double*, const double*, const double*, const double*, double*, double*,
                          double*, double*) noexcept nogil
 ctypedef void (*joint_fn)(const double*, const double*, double*, double*) noexcept nogil
+ctypedef void (*frame_fn)(const double*, const double*, const double*, double*, double*) noexcept nogil
 
 # Storage kinds of the plate block (ancf.assembly.StorageMap.kind).
 STORAGE = ("dense", "banded", "sparse")
@@ -293,6 +294,8 @@ cdef class Stepper:
     cdef const double[:, ::1] binertia
     cdef body_fn body[2]
     cdef joint_fn joint[2]
+    cdef frame_fn frame[2]
+    cdef const double[:, ::1] bposition  # the bodies' centres of mass at the start (their weights' potential)
     cdef const long[::1] jel, jbody, jat, jnrows, nbody_norm, norm_row
     cdef const long[:, ::1] jrows
     cdef const double[:, :, ::1] jB
@@ -391,9 +394,11 @@ cdef class Stepper:
             raise ValueError(f"the derivation's joints ({L['joint_rows']} rows) or orientations "
                              f"({L['orientation_size']} coordinates) exceed the compiled step's buffers "
                              f"({JOINT_ROWS} rows, {MAX_BODY - 3} coordinates): raise them in runtime/stepper.pyx")
-        for k, (inertia, joint) in enumerate(L.get("kernels", ())):
+        for k, (inertia, joint, frame) in enumerate(L.get("kernels", ())):
             self.body[k] = <body_fn>_kernel(inertia, abi.BODY_INERTIA)
             self.joint[k] = <joint_fn>_kernel(joint, abi.JOINT)
+            self.frame[k] = <frame_fn>_kernel(frame, abi.BODY_FRAME)
+        self.bposition = L.get("bposition", np.zeros((0, 3)))
         self.jel = L.get("jel", empty_i)
         self.jbody = L.get("jbody", empty_i)
         self.jat = L.get("jat", empty_i)
@@ -830,11 +835,16 @@ cdef class Stepper:
         self._solve(&x[0])
         return np.asarray(x)
 
-    def plate_energies(self, const double[::1] u, const double[::1] v):
-        """(kinetic, strain, external) energy of the plate at (u, v): ½ vᵀMv, Σ ∫∫ W, −Fᵀ(u − u0)."""
-        cdef Py_ssize_t e, i, j
-        cdef double kinetic = 0.0, strain = 0.0, external = 0.0, U
+    def energies(self, const double[::1] u, const double[::1] v):
+        """(kinetic, strain, external) energy at (u, v): the plate's ½ vᵀMv, Σ ∫∫ W and −Fᵀ(u − u0),
+        and each body's ½ m|ṙ|² + ½ ω'ᵀJω' and −m gᵀ(r − r0). A row of output is written every
+        step, and these sums in Python cost as much as a residual."""
+        cdef Py_ssize_t e, i, k, s
+        cdef double kinetic = 0.0, strain = 0.0, external = 0.0, U, T
         cdef double Mv[48]
+        cdef double A[9]
+        if u.shape[0] != self.N or v.shape[0] != self.N:
+            raise ValueError(f"energies: expected {self.N} coordinates, got {u.shape[0]} and {v.shape[0]}")
         self._gather(&u[0], &v[0], &v[0])
         for e in range(self.ne):
             self.element(&self.E[e, 0], &self.ta[0, 0, 0], &self.wa[0], self.n1g, &self.tb[0, 0, 0], &self.wb[0],
@@ -845,6 +855,13 @@ cdef class Stepper:
                 kinetic += 0.5 * self.Ve[e, i] * Mv[i]
         for i in range(self.n):
             external -= self.F[i] * (u[i] - self.u0[i])
+        for k in range(self.nbodies):
+            s = self.bstart[k]
+            self.frame[self.bkind[k]](&u[s + 3], &v[s + 3], &self.binertia[k, 0], A, &T)
+            kinetic += T
+            for i in range(3):
+                kinetic += 0.5 * self.bmass[k] * v[s + i] * v[s + i]
+                external -= self.bmass[k] * self.g[i] * (u[s + i] - self.bposition[k, i])
         return kinetic, strain, external
 
     def damping_power(self, double[::1] u, double[::1] v):
