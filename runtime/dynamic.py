@@ -193,7 +193,9 @@ class Integrator:
     def _compiled_step(self, s, h):
         st, t0 = self._stepper, time.perf_counter()
         before = (st.t_assembly, st.t_factor, st.t_solve, st.factorizations)
-        new = [np.empty_like(x) for x in (s.u, s.v, s.acc, s.a, s.lam)]
+        n, m = len(s.u), len(s.lam)
+        block = np.empty(4 * n + m)         # (one allocation: five cost a tenth of a small plate's step)
+        new = [block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:4 * n], block[4 * n:]]
         outcome, it = st.step(s.u, s.v, s.acc, s.a, s.lam, *new, h, self.am, self.af, self.gamma, self.beta,
                               self.newton == "full", self.tol, self.max_iter, self._length, s.scale, MAX_RATE)
         tm = self.timing
