@@ -23,6 +23,9 @@ POINTS = -(-MAX_GAUSS * MAX_GAUSS // LANES) * LANES
 # a side unrolled: the residual's default and modified Newton's matrix's (other rules take
 # the loop for any rule).
 FIXED_RULES = ((5, 5), (4, 4))
+# Rows of the element tangent that each point's rank-5 update adds at once (divides the 16 shape
+# functions).
+K_BLOCK = 4
 # Component pairs (c, cc), c <= cc, of the symmetric tangent's 3×3 blocks: the element loop
 # computes these and mirrors the rest.
 COMPONENT_PAIRS = tuple((c, c) for c in range(3)) + tuple((c, cc) for c in range(3) for cc in range(c + 1, 3))
@@ -229,6 +232,7 @@ def plate_spec(options=None, workers=1):
         "lanes": LANES,
         "points": POINTS,
         "fixed_rules": [list(r) for r in FIXED_RULES],
+        "k_block": K_BLOCK,
         "pairs": [list(p) for p in COMPONENT_PAIRS],
         "buffers": element_loop(),
         "kernels": {k["name"]: k for k in groups["kernels"]},

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 f5cf3b851b1b4999ce2f5b21fe5dce2d5566a1a9382c82479c85914d30478af8
+# inputs: sha256 eaf0627384fcb900318c514aa0d917e85ac217e75049f9b0a5185f8836ced56c
 # operations: body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 5078662b6435921de5ad63b35049a3c16b2988221a8b63d5925784de014d7c63
+# inputs: sha256 37286405119de827e4a65248b0c529111f4b8a7a204d2663aaf56227a12d00d7
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -2213,7 +2213,7 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, h0, h1, h2, h3, h4
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2308,10 +2308,21 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
                 for d in range(5):
                     for l in range(16):
                         HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
-                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
-                for k in range(16):
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
                     for idx in range(96):
-                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
     # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
     # time along the points, then summed along p1.
     for r in range(15):
@@ -2399,7 +2410,7 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, h0, h1, h2, h3, h4
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2494,10 +2505,21 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
                 for d in range(5):
                     for l in range(16):
                         HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
-                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
-                for k in range(16):
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
                     for idx in range(96):
-                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
     # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
     # time along the points, then summed along p1.
     for r in range(15):
@@ -2585,7 +2607,7 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, h0, h1, h2, h3, h4
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2680,10 +2702,21 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
                 for d in range(5):
                     for l in range(16):
                         HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
-                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l]: five terms per load and store.
-                for k in range(16):
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
                     for idx in range(96):
-                        Kl[k * 96 + idx] += N[0 + k] * HB[0 + idx] + N[16 + k] * HB[96 + idx] + N[32 + k] * HB[192 + idx] + N[48 + k] * HB[288 + idx] + N[64 + k] * HB[384 + idx]
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
     # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
     # time along the points, then summed along p1.
     for r in range(15):
