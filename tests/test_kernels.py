@@ -125,6 +125,21 @@ def test_compiled_element_matches_the_numpy_oracle(element):
     assert rel(element.energy(e), oracle.energy(e)) < 1e-11
 
 
+@pytest.mark.parametrize("gauss", [3, 4, 5, 6])
+def test_the_loops_compiled_per_rule_and_for_any_rule_match_the_numpy_oracle(gauss):
+    # 4 × 4 and 5 × 5 run the element loop compiled for their rule (FIXED_RULES), 3 × 3 and
+    # 6 × 6 the loop for any rule: all four against the oracle at the same rule.
+    compiled = PlateElement(A, B, H, D, gauss=gauss)
+    oracle = ref.ReferencePlateElement(A, B, H, D, gauss=gauss, normalization=NORM)
+    e = perturbed(3, scale=0.1)
+    Q, K = compiled.force_tangent(e)
+    Qr, Kr = oracle.force_tangent(e)
+    assert rel(Q, Qr) < 1e-11
+    assert rel(K, Kr) < 1e-11
+    assert rel(compiled.force(e), Qr) < 1e-11
+    assert rel(compiled.energy(e), oracle.energy(e)) < 1e-11
+
+
 def test_rigid_motion_stores_no_energy(element):
     R = ref.rotation([0.3, -1.0, 0.7], 1.3)
     moved = flat().reshape(16, 3) @ R.T
