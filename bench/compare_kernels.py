@@ -1,14 +1,14 @@
 """This build's element kernels against another build's, in one process (same element ABI).
 
     OMP_NUM_THREADS=1 python bench/compare_kernels.py OTHER/generated/plate_kernels.cpython-311-x86_64-linux-gnu.so
-    python bench/compare_kernels.py OTHER.so --rounds 30
+    python bench/compare_kernels.py OTHER.so --rounds 30 --rules 6,3,10,2
 
 On this VM two processes running the same code differ by up to 1.5× within minutes, so
 before/after figures from separate runs say little below that. Here both builds run in
 the same process, alternating round by round on the same 12 elements (the loaded plate's
-size), and each keeps its fastest round: force, force + tangent and energy at the 5 × 5
-residual rule and the 4 × 4 rule of modified Newton's matrix, µs an element, with the
-largest relative difference of their results.
+size), and each keeps its fastest round: force, force + tangent and energy at each rule
+(default: the 5 × 5 residual rule and the 4 × 4 rule of modified Newton's matrix), µs an
+element, with the largest relative difference of their results.
 """
 import argparse
 import importlib.util
@@ -46,6 +46,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("other", help="the other build's plate_kernels extension (.so)")
     ap.add_argument("--rounds", type=int, default=20)
+    ap.add_argument("--rules", default="5,4", help="Gauss points a side of each rule, comma-separated")
     args = ap.parse_args()
     builds = {"other": PlateKernels(load(args.other)), "this": PlateKernels(plate_kernels)}
     D = rigidities(E, E, E / (2 * (1 + NU)), NU, H)
@@ -53,7 +54,7 @@ def main():
     e = np.tile(reference.flat_element(A, B), (ne, 1)) + 1e-3 * np.random.default_rng(0).standard_normal((ne, 48))
     print("| rule | kernel | other (µs/element) | this (µs/element) | other / this | max rel. difference |")
     print("|---|---|---|---|---|---|")
-    for gauss in (5, 4):
+    for gauss in map(int, args.rules.split(",")):
         el = PlateElement(A, B, H, D, gauss=gauss)
         P = np.ascontiguousarray(el.params)
         out = {name: (np.empty((ne, 48)), np.empty((ne, 48, 48)), np.empty(ne)) for name in builds}

@@ -20,9 +20,10 @@ LANES = 4
 # read and write them at a stride known to the compiler.
 POINTS = -(-MAX_GAUSS * MAX_GAUSS // LANES) * LANES
 # Gauss rules (points along p1, p2) the element loop is also compiled for, its short loops along
-# a side unrolled: the residual's default and modified Newton's matrix's (other rules take
-# the loop for any rule).
-FIXED_RULES = ((5, 5), (4, 4))
+# a side unrolled: every square rule a plate element can have ([solver] gauss), the default
+# 5 × 5 first. The loop for any rule (tables of other shapes, through ancf.kernels) runs at
+# half their speed: its loops along a side have a length known only at run time.
+FIXED_RULES = ((5, 5), (4, 4)) + tuple((n, n) for n in range(2, MAX_GAUSS + 1) if n not in (4, 5))
 # Rows of the element tangent that each point's rank-5 update adds at once (divides the 16 shape
 # functions).
 K_BLOCK = 4

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: multibody_kernels.pyx.jinja
-# inputs: sha256 eaf0627384fcb900318c514aa0d917e85ac217e75049f9b0a5185f8836ced56c
+# inputs: sha256 af2c1256474ef203532348fa2c2d583c394b8fc97b28fba8b64dfd84d7dfa434
 # operations: body_inertia=836, body_frame=78, joint=2040, body_inertia_cardan=2701, body_frame_cardan=104, joint_cardan=2137
 
 """Rigid-body and joint kernels (Yoo et al. 2004, section 3), emitted from ancf.derive.rigid.

@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 37286405119de827e4a65248b0c529111f4b8a7a204d2663aaf56227a12d00d7
+# inputs: sha256 36706da19306bb162c73efdfcd0571bfb2fb771373802e250f4aef652b2cbf2e
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -2779,6 +2779,1385 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
                 K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
 
 
+cdef void _element_2x2(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 2 * 2, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(2):
+        for g2 in range(2):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 2 - 1
+        gi2[pt] = 2 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(2):
+                s = A[(o * 2 + g1) * 4 + i]
+                for g2 in range(2):
+                    Ax[r * 100 + g1 * 2 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(2):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 2 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(2):
+                    for g2 in range(2):
+                        Tx[r * 100 + g1 * 2 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 2 + g1) * 4 + i] * B[(0 * 2 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 2 + g1) * 4 + i] * B[(1 * 2 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 2 + g1) * 4 + i] * B[(0 * 2 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 2 + g1) * 4 + i] * B[(1 * 2 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 2 + g1) * 4 + i] * B[(2 * 2 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 2):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(2):
+                    S[r + g2] += Px[g1 * 2 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 2):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(2):
+                    S[r + g2] += Px[g1 * 2 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(2):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 2):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(2):
+                    S[r + g2] += Px[g1 * 2 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(2):
+                for j in range(4):
+                    s = B[(o * 2 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_3x3(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 3 * 3, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(3):
+        for g2 in range(3):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 3 - 1
+        gi2[pt] = 3 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(3):
+                s = A[(o * 3 + g1) * 4 + i]
+                for g2 in range(3):
+                    Ax[r * 100 + g1 * 3 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(3):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 3 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(3):
+                    for g2 in range(3):
+                        Tx[r * 100 + g1 * 3 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 3 + g1) * 4 + i] * B[(0 * 3 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 3 + g1) * 4 + i] * B[(1 * 3 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 3 + g1) * 4 + i] * B[(0 * 3 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 3 + g1) * 4 + i] * B[(1 * 3 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 3 + g1) * 4 + i] * B[(2 * 3 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(3):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 3):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(3):
+                    S[r + g2] += Px[g1 * 3 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(3):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 3):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(3):
+                    S[r + g2] += Px[g1 * 3 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(3):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 3):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(3):
+                    S[r + g2] += Px[g1 * 3 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(3):
+                for j in range(4):
+                    s = B[(o * 3 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_6x6(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 6 * 6, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(6):
+        for g2 in range(6):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 6 - 1
+        gi2[pt] = 6 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(6):
+                s = A[(o * 6 + g1) * 4 + i]
+                for g2 in range(6):
+                    Ax[r * 100 + g1 * 6 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(6):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 6 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(6):
+                    for g2 in range(6):
+                        Tx[r * 100 + g1 * 6 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 6 + g1) * 4 + i] * B[(0 * 6 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 6 + g1) * 4 + i] * B[(1 * 6 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 6 + g1) * 4 + i] * B[(0 * 6 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 6 + g1) * 4 + i] * B[(1 * 6 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 6 + g1) * 4 + i] * B[(2 * 6 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(6):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 6):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(6):
+                    S[r + g2] += Px[g1 * 6 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(6):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 6):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(6):
+                    S[r + g2] += Px[g1 * 6 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(6):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 6):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(6):
+                    S[r + g2] += Px[g1 * 6 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(6):
+                for j in range(4):
+                    s = B[(o * 6 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_7x7(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 7 * 7, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(7):
+        for g2 in range(7):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 7 - 1
+        gi2[pt] = 7 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(7):
+                s = A[(o * 7 + g1) * 4 + i]
+                for g2 in range(7):
+                    Ax[r * 100 + g1 * 7 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(7):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 7 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(7):
+                    for g2 in range(7):
+                        Tx[r * 100 + g1 * 7 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 7 + g1) * 4 + i] * B[(0 * 7 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 7 + g1) * 4 + i] * B[(1 * 7 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 7 + g1) * 4 + i] * B[(0 * 7 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 7 + g1) * 4 + i] * B[(1 * 7 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 7 + g1) * 4 + i] * B[(2 * 7 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(7):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 7):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(7):
+                    S[r + g2] += Px[g1 * 7 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(7):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 7):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(7):
+                    S[r + g2] += Px[g1 * 7 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(7):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 7):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(7):
+                    S[r + g2] += Px[g1 * 7 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(7):
+                for j in range(4):
+                    s = B[(o * 7 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_8x8(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 8 * 8, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(8):
+        for g2 in range(8):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 8 - 1
+        gi2[pt] = 8 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(8):
+                s = A[(o * 8 + g1) * 4 + i]
+                for g2 in range(8):
+                    Ax[r * 100 + g1 * 8 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(8):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 8 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(8):
+                    for g2 in range(8):
+                        Tx[r * 100 + g1 * 8 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 8 + g1) * 4 + i] * B[(0 * 8 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 8 + g1) * 4 + i] * B[(1 * 8 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 8 + g1) * 4 + i] * B[(0 * 8 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 8 + g1) * 4 + i] * B[(1 * 8 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 8 + g1) * 4 + i] * B[(2 * 8 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(8):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 8):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(8):
+                    S[r + g2] += Px[g1 * 8 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(8):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 8):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(8):
+                    S[r + g2] += Px[g1 * 8 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(8):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 8):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(8):
+                    S[r + g2] += Px[g1 * 8 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(8):
+                for j in range(4):
+                    s = B[(o * 8 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_9x9(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 9 * 9, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(9):
+        for g2 in range(9):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 9 - 1
+        gi2[pt] = 9 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(9):
+                s = A[(o * 9 + g1) * 4 + i]
+                for g2 in range(9):
+                    Ax[r * 100 + g1 * 9 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(9):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 9 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(9):
+                    for g2 in range(9):
+                        Tx[r * 100 + g1 * 9 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 9 + g1) * 4 + i] * B[(0 * 9 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 9 + g1) * 4 + i] * B[(1 * 9 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 9 + g1) * 4 + i] * B[(0 * 9 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 9 + g1) * 4 + i] * B[(1 * 9 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 9 + g1) * 4 + i] * B[(2 * 9 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(9):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 9):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(9):
+                    S[r + g2] += Px[g1 * 9 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(9):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 9):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(9):
+                    S[r + g2] += Px[g1 * 9 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(9):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 9):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(9):
+                    S[r + g2] += Px[g1 * 9 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(9):
+                for j in range(4):
+                    s = B[(o * 9 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
+cdef void _element_10x10(const double* e, const double* A, const double* wA, const double* B,
+                     const double* wB, const double* P, int mode, double* U, double* Q, double* K) noexcept nogil:
+    # One element. A[o][g][i] = d^o s_i/dp1^o at point g (B likewise along p2); w are the
+    # Gauss weights times the Jacobian. mode 0: energy U; 1: force Q; 2: Q and tangent K.
+    # All points are held as rows [slot][point] of 100 (point = g1·n2 + g2, padded
+    # with the last point to whole batches of 4, weight 0), so that gathering q,
+    # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
+    # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
+    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
+    cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
+    cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
+    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double qa[1500]       # [slot][point]: q
+    cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
+    cdef double Wa[100]
+    cdef double wt[100]            # w at each point, 0 on the padding
+    cdef double Px[100]            # one row of S before its sum along p1
+    cdef int gi1[100]
+    cdef int gi2[100]
+    cdef double acc[12]
+    cdef int npts = 10 * 10, npad, p0, pt, lane, r
+    cdef double Hb[900]   # [slot][lane]: ∂²W at the points of a batch
+    cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
+    cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
+    cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
+    cdef double w, s, h0, h1, h2, h3, h4
+    cdef int o, i, j, c, g1, g2, d, k, l, idx
+    npad = (npts + 3) // 4 * 4
+    pt = 0
+    for g1 in range(10):
+        for g2 in range(10):
+            gi1[pt] = g1
+            gi2[pt] = g2
+            wt[pt] = wA[g1] * wB[g2]
+            pt += 1
+    for pt in range(npts, npad):
+        gi1[pt] = 10 - 1
+        gi2[pt] = 10 - 1
+        wt[pt] = 0.0
+    # (copied row by row: an index table would make the compiler gather, which costs more)
+    for o in range(3):
+        for i in range(4):
+            r = o * 4 + i
+            for g1 in range(10):
+                s = A[(o * 10 + g1) * 4 + i]
+                for g2 in range(10):
+                    Ax[r * 100 + g1 * 10 + g2] = s
+            for pt in range(npts, npad):
+                Ax[r * 100 + pt] = s
+            for c in range(3):
+                r = (o * 4 + i) * 3 + c
+                for g2 in range(10):
+                    s = 0.0
+                    for j in range(4):
+                        s = s + B[(o * 10 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
+                    T[r * 10 + g2] = s
+                for g1 in range(10):
+                    for g2 in range(10):
+                        Tx[r * 100 + g1 * 10 + g2] = T[r * 10 + g2]
+                for pt in range(npts, npad):
+                    Tx[r * 100 + pt] = s
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+    for c in range(3):
+        for pt in range(npad):
+            qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(3 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(12 + c) * 100 + pt] + Ax[100 + pt] * Tx[(15 + c) * 100 + pt] + Ax[200 + pt] * Tx[(18 + c) * 100 + pt] + Ax[300 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(6 + c) * 100 + pt] = (Ax[800 + pt] * Tx[(0 + c) * 100 + pt] + Ax[900 + pt] * Tx[(3 + c) * 100 + pt] + Ax[1000 + pt] * Tx[(6 + c) * 100 + pt] + Ax[1100 + pt] * Tx[(9 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(9 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(12 + c) * 100 + pt] + Ax[500 + pt] * Tx[(15 + c) * 100 + pt] + Ax[600 + pt] * Tx[(18 + c) * 100 + pt] + Ax[700 + pt] * Tx[(21 + c) * 100 + pt])
+        for pt in range(npad):
+            qa[(12 + c) * 100 + pt] = (Ax[0 + pt] * Tx[(24 + c) * 100 + pt] + Ax[100 + pt] * Tx[(27 + c) * 100 + pt] + Ax[200 + pt] * Tx[(30 + c) * 100 + pt] + Ax[300 + pt] * Tx[(33 + c) * 100 + pt])
+    if mode == 0:
+        for p0 in range(0, npad, 4):
+            _energy_density_lanes(&qa[p0], P, &Wa[p0])
+        s = 0.0
+        for pt in range(npad):
+            s = s + wt[pt] * Wa[pt]
+        U[0] = s
+        return
+    if mode == 1:
+        for p0 in range(0, npad, 4):
+            _energy_gradient_lanes(&qa[p0], P, &ga[p0])
+    else:
+        memset(Kl, 0, sizeof(Kl))
+        for p0 in range(0, npad, 4):
+            _energy_hessian_lanes(&qa[p0], P, &ga[p0], Hb)
+            for lane in range(min(4, npts - p0)):
+                pt = p0 + lane
+                g1 = gi1[pt]
+                g2 = gi2[pt]
+                w = wt[pt]
+                for i in range(4):
+                    for j in range(4):
+                        N[0 + 4 * i + j] = A[(1 * 10 + g1) * 4 + i] * B[(0 * 10 + g2) * 4 + j]
+                        N[16 + 4 * i + j] = A[(0 * 10 + g1) * 4 + i] * B[(1 * 10 + g2) * 4 + j]
+                        N[32 + 4 * i + j] = A[(2 * 10 + g1) * 4 + i] * B[(0 * 10 + g2) * 4 + j]
+                        N[48 + 4 * i + j] = A[(1 * 10 + g1) * 4 + i] * B[(1 * 10 + g2) * 4 + j]
+                        N[64 + 4 * i + j] = A[(0 * 10 + g1) * 4 + i] * B[(2 * 10 + g2) * 4 + j]
+                # HB[d][pair][l] = w Σ_dd H[(d, c), (dd, cc)] N[dd][l] over the component pairs
+                # c <= cc only: the tangent is symmetric, so K_(c,cc) = K_(cc,c)ᵀ.
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 0) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 0) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 3) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 6) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 9) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 12) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 1) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 2) * 16 + l] = w * (Hb[((3 * d + 2) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 2) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 2) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 2) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 2) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 3) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 1) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 4) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 7) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 10) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 13) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 4) * 16 + l] = w * (Hb[((3 * d + 0) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 0) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 0) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 0) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 0) * 15 + 14) * 4 + lane] * N[64 + l])
+                for d in range(5):
+                    for l in range(16):
+                        HB[(d * 6 + 5) * 16 + l] = w * (Hb[((3 * d + 1) * 15 + 2) * 4 + lane] * N[0 + l] + Hb[((3 * d + 1) * 15 + 5) * 4 + lane] * N[16 + l] + Hb[((3 * d + 1) * 15 + 8) * 4 + lane] * N[32 + l] + Hb[((3 * d + 1) * 15 + 11) * 4 + lane] * N[48 + l] + Hb[((3 * d + 1) * 15 + 14) * 4 + lane] * N[64 + l])
+                # Kl[k][pair][l] += Σ_d N[d][k] HB[d][pair][l], 4 rows k at a time: each HB
+                # value loaded serves 4 rows (a row at a time, the loads and stores of
+                # Kl and HB outnumbered the multiply-adds, and bounded the loop).
+                for k in range(0, 16, 4):
+                    for idx in range(96):
+                        h0 = HB[0 + idx]
+                        h1 = HB[96 + idx]
+                        h2 = HB[192 + idx]
+                        h3 = HB[288 + idx]
+                        h4 = HB[384 + idx]
+                        Kl[(k + 0) * 96 + idx] += N[0 + k] * h0 + N[16 + k] * h1 + N[32 + k] * h2 + N[48 + k] * h3 + N[64 + k] * h4
+                        Kl[(k + 1) * 96 + idx] += N[1 + k] * h0 + N[17 + k] * h1 + N[33 + k] * h2 + N[49 + k] * h3 + N[65 + k] * h4
+                        Kl[(k + 2) * 96 + idx] += N[2 + k] * h0 + N[18 + k] * h1 + N[34 + k] * h2 + N[50 + k] * h3 + N[66 + k] * h4
+                        Kl[(k + 3) * 96 + idx] += N[3 + k] * h0 + N[19 + k] * h1 + N[35 + k] * h2 + N[51 + k] * h3 + N[67 + k] * h4
+
+    # w ∂W scattered back: S[o2][i][c][g2] = Σ_g1 Σ_(o1, o2) A[o1][g1][i] w ∂W[slot], one row at a
+    # time along the points, then summed along p1.
+    for r in range(15):
+        for pt in range(npad):
+            ga[r * 100 + pt] *= wt[pt]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(4 + i) * 100 + pt] * ga[(0 + c) * 100 + pt] + Ax[(8 + i) * 100 + pt] * ga[(6 + c) * 100 + pt]
+            r = ((0 + i) * 3 + c) * 10
+            for g2 in range(10):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 10):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(10):
+                    S[r + g2] += Px[g1 * 10 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(3 + c) * 100 + pt] + Ax[(4 + i) * 100 + pt] * ga[(9 + c) * 100 + pt]
+            r = ((4 + i) * 3 + c) * 10
+            for g2 in range(10):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 10):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(10):
+                    S[r + g2] += Px[g1 * 10 + g2]
+    for i in range(4):
+        for c in range(3):
+            for pt in range(npad):
+                Px[pt] = Ax[(0 + i) * 100 + pt] * ga[(12 + c) * 100 + pt]
+            r = ((8 + i) * 3 + c) * 10
+            for g2 in range(10):
+                S[r + g2] = Px[g2]
+            for g1 in range(1, 10):      # (rows at a time: a sum down each column is a chain)
+                for g2 in range(10):
+                    S[r + g2] += Px[g1 * 10 + g2]
+    # Q = Σ_o,g2 B ⊗ S along p2: the twelve sums of one i side by side (a single running sum
+    # is a chain of dependent additions, which left this short loop a third of the force's time)
+    for i in range(4):
+        for j in range(12):
+            acc[j] = 0.0
+        for o in range(3):
+            for g2 in range(10):
+                for j in range(4):
+                    s = B[(o * 10 + g2) * 4 + j]
+                    for c in range(3):
+                        acc[3 * j + c] += s * S[((o * 4 + i) * 3 + c) * 10 + g2]
+        for j in range(12):
+            Q[12 * i + j] = acc[j]
+    if mode == 2:
+        for k in range(16):
+            for l in range(16):
+                K[(3 * k + 0) * 48 + 3 * l + 0] = Kl[k * 96 + 0 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 1] = Kl[k * 96 + 16 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 2] = Kl[k * 96 + 32 + l]
+                K[(3 * k + 0) * 48 + 3 * l + 1] = Kl[k * 96 + 48 + l]
+                K[(3 * k + 1) * 48 + 3 * l + 0] = Kl[l * 96 + 48 + k]
+                K[(3 * k + 0) * 48 + 3 * l + 2] = Kl[k * 96 + 64 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 0] = Kl[l * 96 + 64 + k]
+                K[(3 * k + 1) * 48 + 3 * l + 2] = Kl[k * 96 + 80 + l]
+                K[(3 * k + 2) * 48 + 3 * l + 1] = Kl[l * 96 + 80 + k]
+
+
 
 cdef void _element(const double* e, const double* A, const double* wA, int n1,
                    const double* B, const double* wB, int n2, const double* P, int mode,
@@ -2789,6 +4168,27 @@ cdef void _element(const double* e, const double* A, const double* wA, int n1,
         return
     if n1 == 4 and n2 == 4:
         _element_4x4(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 2 and n2 == 2:
+        _element_2x2(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 3 and n2 == 3:
+        _element_3x3(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 6 and n2 == 6:
+        _element_6x6(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 7 and n2 == 7:
+        _element_7x7(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 8 and n2 == 8:
+        _element_8x8(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 9 and n2 == 9:
+        _element_9x9(e, A, wA, B, wB, P, mode, U, Q, K)
+        return
+    if n1 == 10 and n2 == 10:
+        _element_10x10(e, A, wA, B, wB, P, mode, U, Q, K)
         return
     _element_any(e, A, wA, n1, B, wB, n2, P, mode, U, Q, K)
 

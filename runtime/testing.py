@@ -389,29 +389,34 @@ class ReferencePlateElement:
         self.rigidities = _check_rigidities(rigidities)
         self.normalization = normalization
         self._p = _power(normalization)
-        if int(gauss) != gauss or gauss < 1:
-            raise ValueError(f"gauss must be a positive integer; got {gauss}")
-        self.gauss = int(gauss)
+        # gauss: points along each side, or (along p1, along p2)
+        sides = tuple(gauss) if isinstance(gauss, (tuple, list)) else (gauss, gauss)
+        if len(sides) != 2 or any(int(n) != n or n < 1 for n in sides):
+            raise ValueError(f"gauss must be a positive integer or a pair of them; got {gauss}")
+        self.gauss = int(gauss) if sides[0] == sides[1] and not isinstance(gauss, (tuple, list)) else tuple(
+            int(n) for n in sides)
+        n1, n2 = (int(n) for n in sides)
         if int(chunk) != chunk or chunk < 1:
             raise ValueError(f"chunk must be a positive integer; got {chunk}")
         self.chunk = int(chunk)
         self._C = _material_matrix(self.rigidities)
 
-        xg, wg = np.polynomial.legendre.leggauss(self.gauss)
-        p1 = 0.5 * self.a * (xg + 1.0)
-        p2 = 0.5 * self.b * (xg + 1.0)
+        xg1, wg1 = np.polynomial.legendre.leggauss(n1)
+        xg2, wg2 = np.polynomial.legendre.leggauss(n2)
+        p1 = 0.5 * self.a * (xg1 + 1.0)
+        p2 = 0.5 * self.b * (xg2 + 1.0)
         sa, dsa, d2sa = hermite(p1, self.a)
         sb, dsb, d2sb = hermite(p2, self.b)
 
         def kron(A, B):  # (ng,4),(ng,4) -> (ng*ng, 16), point (i1,i2), function (i,j)
-            return np.einsum("ik,jl->ijkl", A, B).reshape(self.gauss**2, 16)
+            return np.einsum("ik,jl->ijkl", A, B).reshape(n1 * n2, 16)
 
         self.N = np.ascontiguousarray(np.stack(
             [kron(dsa, sb), kron(sa, dsb), kron(d2sa, sb), kron(dsa, dsb), kron(sa, d2sb)],
             axis=1))  # (npts, 5, 16)
         self.points = np.stack(np.meshgrid(p1, p2, indexing="ij"), axis=-1).reshape(-1, 2)
-        self.weights = (0.25 * self.a * self.b * np.outer(wg, wg)).reshape(-1)
-        self.npts = self.gauss**2
+        self.weights = (0.25 * self.a * self.b * np.outer(wg1, wg2)).reshape(-1)
+        self.npts = n1 * n2
         self._Nflat = self.N.reshape(self.npts * 5, 16)              # rows (pt, d)
         self._NwT = (self.weights[:, None, None] * self.N).reshape(-1, 16).T.copy()  # (16, pts*5)
 

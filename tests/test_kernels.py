@@ -125,19 +125,25 @@ def test_compiled_element_matches_the_numpy_oracle(element):
     assert rel(element.energy(e), oracle.energy(e)) < 1e-11
 
 
-@pytest.mark.parametrize("gauss", [3, 4, 5, 6])
-def test_the_loops_compiled_per_rule_and_for_any_rule_match_the_numpy_oracle(gauss):
-    # 4 × 4 and 5 × 5 run the element loop compiled for their rule (FIXED_RULES), 3 × 3 and
-    # 6 × 6 the loop for any rule: all four against the oracle at the same rule.
-    compiled = PlateElement(A, B, H, D, gauss=gauss)
-    oracle = ref.ReferencePlateElement(A, B, H, D, gauss=gauss, normalization=NORM)
+@pytest.mark.parametrize("rule", [(2, 2), (3, 3), (4, 4), (6, 6), (10, 10), (5, 3), (1, 4)])
+def test_the_loops_compiled_per_rule_and_for_any_rule_match_the_numpy_oracle(rule):
+    # Square rules run the element loop compiled for them (FIXED_RULES); the others, which
+    # only tables through ancf.kernels can give, the loop for any rule. Each against the
+    # oracle at the same rule (two rules differ by 1e-2 here).
+    n1, n2 = rule
+    along1, along2 = PlateElement(A, B, H, D, gauss=n1), PlateElement(A, B, H, D, gauss=n2)
+    tables = (along1.ta, along1.wa, along2.tb, along2.wb, along1.params)
+    oracle = ref.ReferencePlateElement(A, B, H, D, gauss=rule, normalization=NORM)
     e = perturbed(3, scale=0.1)
-    Q, K = compiled.force_tangent(e)
+    Q, K, U, Qf = np.empty((3, 48)), np.empty((3, 48, 48)), np.empty(3), np.empty((3, 48))
+    k.element_force_tangent(e, *tables, Q, K)
+    k.element_force(e, *tables, Qf)
+    k.element_energy(e, *tables, U)
     Qr, Kr = oracle.force_tangent(e)
     assert rel(Q, Qr) < 1e-11
     assert rel(K, Kr) < 1e-11
-    assert rel(compiled.force(e), Qr) < 1e-11
-    assert rel(compiled.energy(e), oracle.energy(e)) < 1e-11
+    assert rel(Qf, Qr) < 1e-11
+    assert rel(U, oracle.energy(e)) < 1e-11
 
 
 def test_rigid_motion_stores_no_energy(element):
