@@ -393,9 +393,7 @@ class ReferencePlateElement:
         sides = tuple(gauss) if isinstance(gauss, (tuple, list)) else (gauss, gauss)
         if len(sides) != 2 or any(int(n) != n or n < 1 for n in sides):
             raise ValueError(f"gauss must be a positive integer or a pair of them; got {gauss}")
-        self.gauss = int(gauss) if sides[0] == sides[1] and not isinstance(gauss, (tuple, list)) else tuple(
-            int(n) for n in sides)
-        n1, n2 = (int(n) for n in sides)
+        n1, n2 = self.gauss = tuple(int(n) for n in sides)
         if int(chunk) != chunk or chunk < 1:
             raise ValueError(f"chunk must be a positive integer; got {chunk}")
         self.chunk = int(chunk)
@@ -408,7 +406,7 @@ class ReferencePlateElement:
         sa, dsa, d2sa = hermite(p1, self.a)
         sb, dsb, d2sb = hermite(p2, self.b)
 
-        def kron(A, B):  # (ng,4),(ng,4) -> (ng*ng, 16), point (i1,i2), function (i,j)
+        def kron(A, B):  # (n1,4),(n2,4) -> (n1*n2, 16), point (i1,i2), function (i,j)
             return np.einsum("ik,jl->ijkl", A, B).reshape(n1 * n2, 16)
 
         self.N = np.ascontiguousarray(np.stack(
