@@ -239,8 +239,10 @@ def test_a_kernel_of_another_signature_is_refused():
         Stepper(layout)
 
 
-@pytest.mark.parametrize("kind,variant", [("plate", "none"), ("mechanism", "fixed")])
+@pytest.mark.parametrize("kind,variant", [("plate", "none"), ("mechanism", "fixed"), ("mechanism", "revolute"),
+                                          ("cardan", "fixed")])
 def test_compiled_energies_equal_the_python_sums(kind, variant):
+    # (the bodies' part through each orientation's generated frame kernel)
     system = build(kind, variant)
     q, v, _, _ = random_state(system)
     st = Stepper(system.step_layout())
