@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 36706da19306bb162c73efdfcd0571bfb2fb771373802e250f4aef652b2cbf2e
+# inputs: sha256 8a9e030501d07a740392d846b98bd8fd277a56b6230c730b5483b768e9ad6cd6
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -2213,7 +2213,8 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2227,7 +2228,8 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
         gi1[pt] = n1 - 1
         gi2[pt] = n2 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -2236,7 +2238,7 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
                 for g2 in range(n2):
                     Ax[r * 100 + g1 * n2 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(n2):
@@ -2248,7 +2250,7 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
                     for g2 in range(n2):
                         Tx[r * 100 + g1 * n2 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -2410,7 +2412,8 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2424,7 +2427,8 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
         gi1[pt] = 5 - 1
         gi2[pt] = 5 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -2433,7 +2437,7 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
                 for g2 in range(5):
                     Ax[r * 100 + g1 * 5 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(5):
@@ -2445,7 +2449,7 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
                     for g2 in range(5):
                         Tx[r * 100 + g1 * 5 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -2607,7 +2611,8 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2621,7 +2626,8 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
         gi1[pt] = 4 - 1
         gi2[pt] = 4 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -2630,7 +2636,7 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
                 for g2 in range(4):
                     Ax[r * 100 + g1 * 4 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(4):
@@ -2642,7 +2648,7 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
                     for g2 in range(4):
                         Tx[r * 100 + g1 * 4 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -2804,7 +2810,8 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -2818,7 +2825,8 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
         gi1[pt] = 2 - 1
         gi2[pt] = 2 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -2827,7 +2835,7 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
                 for g2 in range(2):
                     Ax[r * 100 + g1 * 2 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(2):
@@ -2839,7 +2847,7 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
                     for g2 in range(2):
                         Tx[r * 100 + g1 * 2 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3001,7 +3009,8 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -3015,7 +3024,8 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
         gi1[pt] = 3 - 1
         gi2[pt] = 3 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -3024,7 +3034,7 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
                 for g2 in range(3):
                     Ax[r * 100 + g1 * 3 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(3):
@@ -3036,7 +3046,7 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
                     for g2 in range(3):
                         Tx[r * 100 + g1 * 3 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3198,7 +3208,8 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -3212,7 +3223,8 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
         gi1[pt] = 6 - 1
         gi2[pt] = 6 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -3221,7 +3233,7 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
                 for g2 in range(6):
                     Ax[r * 100 + g1 * 6 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(6):
@@ -3233,7 +3245,7 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
                     for g2 in range(6):
                         Tx[r * 100 + g1 * 6 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3395,7 +3407,8 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -3409,7 +3422,8 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
         gi1[pt] = 7 - 1
         gi2[pt] = 7 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -3418,7 +3432,7 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
                 for g2 in range(7):
                     Ax[r * 100 + g1 * 7 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(7):
@@ -3430,7 +3444,7 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
                     for g2 in range(7):
                         Tx[r * 100 + g1 * 7 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3592,7 +3606,8 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -3606,7 +3621,8 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
         gi1[pt] = 8 - 1
         gi2[pt] = 8 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -3615,7 +3631,7 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
                 for g2 in range(8):
                     Ax[r * 100 + g1 * 8 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(8):
@@ -3627,7 +3643,7 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
                     for g2 in range(8):
                         Tx[r * 100 + g1 * 8 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3789,7 +3805,8 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -3803,7 +3820,8 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
         gi1[pt] = 9 - 1
         gi2[pt] = 9 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -3812,7 +3830,7 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
                 for g2 in range(9):
                     Ax[r * 100 + g1 * 9 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(9):
@@ -3824,7 +3842,7 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
                     for g2 in range(9):
                         Tx[r * 100 + g1 * 9 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
@@ -3986,7 +4004,8 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s, h0, h1, h2, h3, h4
+    cdef double w, s
+    cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
     pt = 0
@@ -4000,7 +4019,8 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
         gi1[pt] = 10 - 1
         gi2[pt] = 10 - 1
         wt[pt] = 0.0
-    # (copied row by row: an index table would make the compiler gather, which costs more)
+    # (copied row by row, the padding from the last point: an index table would make the
+    # compiler gather, which costs more)
     for o in range(3):
         for i in range(4):
             r = o * 4 + i
@@ -4009,7 +4029,7 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
                 for g2 in range(10):
                     Ax[r * 100 + g1 * 10 + g2] = s
             for pt in range(npts, npad):
-                Ax[r * 100 + pt] = s
+                Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
                 for g2 in range(10):
@@ -4021,7 +4041,7 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
                     for g2 in range(10):
                         Tx[r * 100 + g1 * 10 + g2] = T[r * 10 + g2]
                 for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = s
+                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
     # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
     for c in range(3):
         for pt in range(npad):
