@@ -131,8 +131,11 @@ class Damping:
     beta2: float = 0.0
 
 
-DEFAULT_TOL = 1e-8         # [solver] tol
+DEFAULT_TOL = 1e-8         # [solver] tol of static solves, and the least a dynamic step's may be
 NEWTON_SHARE = 0.1         # of tol_time: the Newton tolerance under error control
+# With tol at its default, fixed steps stop Newton at this share of each step's estimated
+# truncation error, and no looser than TRUNCATION_CAP (bench/README.md, "Seventh session").
+TRUNCATION_SHARE, TRUNCATION_CAP = 0.003, 1e-7
 
 
 @dataclass(frozen=True)
@@ -143,20 +146,37 @@ class Solver:
     rho_inf: float = 0.8
     load_steps: int = 10
     newton: str = "modified"  # reuse the Newton matrix while it contracts ('full': fresh every iteration)
-    tol: float = 1e-8      # relative residual (DEFAULT_TOL)
+    tol: Optional[float] = None     # Newton's relative tolerance; None: not given (static_tol, step_tol)
     max_iter: int = 30
     gauss: int = 5
     tol_time: float = 0.0  # local error per step / plate size under error control; 0: fixed dt
     dt_max: float = 0.0    # the largest step error control may take; 0: t_end / 20
 
     @property
+    def static_tol(self):
+        return DEFAULT_TOL if self.tol is None else self.tol
+
+    @property
     def step_tol(self):
-        """The dynamic steps' Newton tolerance. Under error control a tol left at its default
-        is NEWTON_SHARE·tol_time: Newton's error then stays a tenth of the local error each
-        step may make, as SUNDIALS does, instead of a thousandth (a third of the iterations)."""
-        if self.tol_time and self.tol == DEFAULT_TOL:
-            return max(TOL_RANGE[0], NEWTON_SHARE * self.tol_time)
-        return self.tol
+        """The dynamic steps' Newton tolerance (the least, with truncation_share). Under error
+        control a tol not given is NEWTON_SHARE·tol_time: Newton's error then stays a tenth of the
+        local error each step may make, as SUNDIALS does, instead of a thousandth (a third of the
+        iterations)."""
+        if self.tol is not None:
+            return self.tol
+        return max(TOL_RANGE[0], NEWTON_SHARE * self.tol_time) if self.tol_time else DEFAULT_TOL
+
+    @property
+    def truncation_share(self):
+        """(share, cap) for ancf.dynamic.Integrator's newton_share and newton_cap. With fixed steps
+        and no tol given, Newton stops at TRUNCATION_SHARE of each step's estimated truncation
+        error, between step_tol and TRUNCATION_CAP (relative to the plate's size): solving a step
+        far closer than its time discretisation is right costs iterations and changes little
+        (the loaded plate: 13 % fewer iterations; its tip history moves by 1 % of its dt = 2 ms
+        error). (0, 0): Newton to step_tol."""
+        if self.tol_time or self.tol is not None:
+            return 0.0, 0.0
+        return TRUNCATION_SHARE, TRUNCATION_CAP
 
 
 @dataclass(frozen=True)
@@ -606,10 +626,10 @@ def _solver(data) -> Solver:
     return Solver(method, dt, t_end, rho_inf,
                   t.integer("load_steps", default=d.load_steps),
                   t.choice("newton", NEWTON, default=d.newton),
-                  t.number("tol", default=d.tol, lo=TOL_RANGE[0], hi=TOL_RANGE[1],
+                  t.number("tol", lo=TOL_RANGE[0], hi=TOL_RANGE[1],
                            what=f"a relative tolerance in [{TOL_RANGE[0]:g}, {TOL_RANGE[1]:g}] "
                                 "(below that round-off cannot meet it; a tol near 1 accepts "
-                                "a step that has not moved)"),
+                                "a step that has not moved)") if t.has("tol") else None,
                   t.integer("max_iter", default=d.max_iter),
                   t.integer("gauss", default=d.gauss, lo=2, hi=MAX_GAUSS),
                   *_error_control(t, dt, t_end))

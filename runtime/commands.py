@@ -43,7 +43,7 @@ def _static(case, out, progress):
     t0 = time.perf_counter()
     log = print if progress else None
     with single_thread_blas():
-        result = solve_static(model, s.load_steps, s.tol, s.max_iter, log=log)
+        result = solve_static(model, s.load_steps, s.static_tol, s.max_iter, log=log)
     x = model.full(result.u)
     summary = _base_summary(case, "static")
     summary.update(status="ok", points=point_records(model, case.output.points, x),
@@ -72,7 +72,7 @@ def _modes(case, out, progress):
     if case.modes.about == "static":
         s = case.solver
         with single_thread_blas():
-            equilibrium = solve_static(model, s.load_steps, s.tol, s.max_iter)
+            equilibrium = solve_static(model, s.load_steps, s.static_tol, s.max_iter)
         u, lam = equilibrium.u, equilibrium.lam
     result = natural_modes(model, case.modes.count, u, lam)
     x = model.full(model.q0() if u is None else u)
@@ -104,8 +104,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     case (the Case being run) makes the run resumable: DIR/case.json and checkpoints in
     DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
     """
+    share, cap = solver.truncation_share
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
-                       solver.step_tol, solver.max_iter)
+                       solver.step_tol, solver.max_iter, newton_share=share, newton_cap=cap)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
     t0 = time.perf_counter()

@@ -92,6 +92,10 @@ class Integrator:
     newton: str = "modified"      # modified: reuse the factorisation while it contracts; full: fresh each
     tol: float = 1e-8
     max_iter: int = 30
+    # > 0: Newton stops at this share of the step's truncation error, not at tol, but never
+    # further than newton_cap·length from the step's solution nor nearer than tol·length
+    newton_share: float = 0.0
+    newton_cap: float = 0.0
     compiled: bool = True         # the compiled step (ancf.stepper); False: the Python reference
     timing: Timing = field(default_factory=Timing)
 
@@ -148,6 +152,7 @@ class Integrator:
         v = s.v + h * ((1 - gamma) * s.a + gamma * a)
         bp, gp = self.newton_factors(h)
         res_norm, scale, cons, finite = np.inf, 1.0, 0.0, True
+        tol = self.tol
         for it in range(1, self.max_iter + 1):
             ta = time.perf_counter()
             res = m.residual(u, v, acc, lam, bp, gp, True)
@@ -161,7 +166,7 @@ class Integrator:
             if not (np.isfinite(res_norm) and np.isfinite(cons)):
                 finite = False
                 break
-            if res_norm <= self.tol * scale and cons <= self.tol * self._length:
+            if res_norm <= tol * scale and cons <= tol * self._length:
                 return self._accept(s, h, u, v, acc, a, lam, it - 1, t0, res.power, res.scale)
             try:
                 solve = self._solver.factorize(newton_matrix(res, bp))
@@ -180,15 +185,25 @@ class Integrator:
             a = a + (1 - af) / (1 - am) * bp * du
             if len(res.phi):
                 lam = lam + bp * sol[n:]
+            tol = self._newton_tol(h, acc, s.acc)
             # The residual of a stiff plate has a round-off floor far above tol·|F|; an
             # increment this small (tol times the plate's size, in metres) is converged all the same.
-            limit = self.tol * self._length
+            limit = tol * self._length
             if float(np.linalg.norm(self._weights * du)) <= limit and cons <= limit:
                 return self._accept(s, h, u, v, acc, a, lam, it, t0, None, res.scale)
         self.timing.total += time.perf_counter() - t0
         if not finite:
             raise _failure("not finite", s, h, it)
         raise _failure("not converged", s, h, (res_norm, self.max_iter, self.tol * scale, cons))
+
+    def _newton_tol(self, h, acc, acc0):
+        """Newton's relative tolerance at an iterate with accelerations acc, as the compiled step
+        takes it: tol, or newton_share of the step's truncation error h²|β − 1/6||Δq̈| (Zienkiewicz
+        & Xie's estimate, in the metres of the convergence test) within [tol, newton_cap]."""
+        if not self.newton_share > 0:
+            return self.tol
+        estimate = abs(self.beta - 1 / 6) * h * h * float(np.linalg.norm(self._weights * (acc - acc0)))
+        return max(self.tol, min(self.newton_share * estimate / self._length, max(self.newton_cap, self.tol)))
 
     def _compiled_step(self, s, h):
         st, t0 = self._stepper, time.perf_counter()
@@ -197,7 +212,8 @@ class Integrator:
         block = np.empty(4 * n + m)         # (one allocation: five cost a tenth of a small plate's step)
         new = [block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:4 * n], block[4 * n:]]
         outcome, it = st.step(s.u, s.v, s.acc, s.a, s.lam, *new, h, self.am, self.af, self.gamma, self.beta,
-                              self.newton == "full", self.tol, self.max_iter, self._length, s.scale, MAX_RATE)
+                              self.newton == "full", self.tol, self.max_iter, self._length, s.scale, MAX_RATE,
+                              self.newton_share, self.newton_cap)
         tm = self.timing
         tm.assembly += st.t_assembly - before[0]
         tm.factorization += st.t_factor - before[1]

@@ -99,6 +99,15 @@ cdef inline double _weighted_norm(const double* x, const double* w, Py_ssize_t n
     return sqrt(s)
 
 
+cdef inline double _weighted_distance(const double* x, const double* y, const double* w,
+                                      Py_ssize_t n) noexcept nogil:
+    cdef double s = 0.0
+    cdef Py_ssize_t i
+    for i in range(n):
+        s += (w[i] * (x[i] - y[i])) ** 2
+    return sqrt(s)
+
+
 cdef inline double _norm(const double* x, Py_ssize_t n) noexcept nogil:
     cdef double s = 0.0
     cdef Py_ssize_t i
@@ -1332,8 +1341,13 @@ cdef class Stepper:
     def step(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0, const double[::1] a0,
              const double[::1] lam0, double[::1] u, double[::1] v, double[::1] acc, double[::1] a,
              double[::1] lam, double h, double am, double af, double gamma, double beta, bint full,
-             double tol, int max_iter, double length, double scale_prev, double max_rate):
+             double tol, int max_iter, double length, double scale_prev, double max_rate, double share=0.0,
+             double cap=0.0):
         """One generalized-α step from (u0, v0, acc0, a0, lam0) into (u, v, acc, a, lam).
+
+        Newton stops within tol·length of the step's solution; with `share` > 0, within that
+        share of the step's truncation error instead, estimated from the iterate, but never
+        further than cap·length nor nearer than tol·length (ancf.dynamic.Integrator).
 
         Returns (outcome, iterations); the last iterate's residual norm, constraint norm, force
         scale and damping power are attributes. Without `full` the factorised Newton matrix is
@@ -1346,7 +1360,7 @@ cdef class Stepper:
         cdef int status
         with nogil:
             status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full, tol,
-                                   max_iter, length, scale_prev, max_rate, tracing)
+                                   max_iter, length, scale_prev, max_rate, share, max(cap, tol), tracing)
         if self.pending is not None:        # an exception of the sparse factoriser (or Ctrl-C in it)
             err, self.pending = self.pending, None
             self.have_factor = False
@@ -1357,13 +1371,15 @@ cdef class Stepper:
                       const double[::1] a0, const double[::1] lam0, double[::1] u, double[::1] v,
                       double[::1] acc, double[::1] a, double[::1] lam, double h, double am, double af,
                       double gamma, double beta, bint full, double tol, int max_iter, double length,
-                      double scale_prev, double max_rate, bint tracing) noexcept nogil:
+                      double scale_prev, double max_rate, double share, double cap,
+                      bint tracing) noexcept nogil:
         cdef Py_ssize_t i
         cdef int N = self.N, m = self.m, it = 0, status = S_NOT_CONVERGED, slow = 0
         cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h)
         cdef double previous = INFINITY, last_dn = INFINITY, dn, error, t0, t1, scale = 1.0, rate = 0.0
         cdef double th = 1.0, stiff = INFINITY
-        cdef double lim = tol * length, ca = (1 - af) / (1 - am) * bp
+        cdef double lim = tol * length, rtol = tol, ca = (1 - af) / (1 - am) * bp
+        cdef double truncation = share * fabs(beta - 1.0 / 6) * h * h   # times |Δq̈|: Zienkiewicz & Xie's estimate
         cdef bint need, reused = False, shrink
         cdef double* x = &self.rhs[0]
         cdef double* lp = &lam[0] if m else NULL
@@ -1412,7 +1428,7 @@ cdef class Stepper:
             if not (isfinite(self.res_norm) and isfinite(self.cons)):
                 status = S_NOT_FINITE
                 break
-            if self.res_norm <= tol * scale and self.cons <= lim:
+            if self.res_norm <= rtol * scale and self.cons <= lim:
                 return self._converged(it - 1)
             if need:
                 if self._factorize():
@@ -1471,6 +1487,10 @@ cdef class Stepper:
                 a[i] += ca * x[i]
             for i in range(m):
                 lam[i] += bp * x[N + i]
+            if share > 0:       # the tolerance follows the step's truncation error, as this iterate puts it
+                rtol = max(tol, min(truncation * _weighted_distance(&acc[0], &acc0[0], &self.weights[0], N) / length,
+                                    cap))
+                lim = rtol * length
             # A stiff plate's residual has a round-off floor far above tol·|F|: an increment
             # below tol times the plate's size is converged all the same. On a reused matrix
             # Newton converges linearly, with error |du|·θ/(1 − θ): θ is the slowest contraction

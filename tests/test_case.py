@@ -63,6 +63,22 @@ def test_load_by_path_and_title(tmp_path):
     assert case.load_case(str(f)).title == "named"
 
 
+def test_newton_stops_at_a_share_of_the_truncation_error_unless_tol_is_given():
+    # Not given, tol is 1e-8 for static solves and the least for fixed steps, whose Newton
+    # stops at 0.3 % of each step's truncation error, up to 1e-7; given (1e-8 too), it is kept;
+    # under error control it is tol_time / 10.
+    s = parse(toml()).solver
+    assert s.tol is None and s.static_tol == s.step_tol == 1e-8
+    assert s.truncation_share == (case.TRUNCATION_SHARE, case.TRUNCATION_CAP) == (0.003, 1e-7)
+    for tol in (1e-8, 1e-10):
+        s = parse(toml(solver=f"tol = {tol}")).solver
+        assert s.static_tol == s.step_tol == tol and s.truncation_share == (0.0, 0.0)
+    s = parse(toml(solver="tol_time = 1e-5")).solver
+    assert s.step_tol == pytest.approx(1e-6) and s.static_tol == 1e-8 and s.truncation_share == (0.0, 0.0)
+    s = parse(toml(solver="tol_time = 1e-5\ntol = 1e-9")).solver
+    assert s.step_tol == 1e-9 and s.truncation_share == (0.0, 0.0)
+
+
 def test_defaults():
     c = parse(toml())
     m = c.material
@@ -71,7 +87,7 @@ def test_defaults():
     assert c.gravity == (0.0, 0.0, -9.81)
     assert c.boundaries == c.loads == c.bodies == ()
     assert c.damping == case.Damping("none")
-    assert c.solver == case.Solver("generalized-alpha", 1e-3, 1.0, 0.8, 10, "modified", 1e-8, 30, 5)
+    assert c.solver == case.Solver("generalized-alpha", 1e-3, 1.0, 0.8, 10, "modified", None, 30, 5)
     assert c.modes == case.Modes(6, "undeformed")
     assert c.output == case.Output(((0.4, 0.1),), 10, True, 1)
     assert c.source == "<dict>" and c.title is None

@@ -22,8 +22,10 @@ from ancf.resume import case_hash, decode, encode, load
 from ancf.solvers import SimulationError
 
 FREE = Path(load_case("free_plate").source).read_text()
-# A 4 × 1 strip, 500 steps of 2 ms (VTK every 10), without figures: half a second of stepping
-STRIP = (FREE.replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1")
+# A 4 × 1 strip, 500 steps of 2 ms (VTK every 10), without figures: half a second of stepping.
+# Newton to an explicit tol (not a share of each step's truncation error): a resumed run's
+# new matrix then moves its iterates by tol·length = 4e-9 m a step at most.
+STRIP = (FREE.replace("n1 = 6", "n1 = 4").replace("n2 = 2", "n2 = 1").replace("t_end = 1.0", "t_end = 1.0\ntol = 1e-8")
          .replace("points = [[0.4, 0.1]]", "points = [[0.4, 0.1], [0.2, 0.0]]\nplot = false"))
 FULL = STRIP.replace("t_end = 1.0", 't_end = 1.0\nnewton = "full"')
 # 0.2 s with a rigid body (bodies.csv), fields (fields.csv), a row every 2 steps, and figures

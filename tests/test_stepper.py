@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from ancf.case import Damping
+from ancf.case import TRUNCATION_CAP, TRUNCATION_SHARE, Damping
 from ancf.dynamic import Integrator
 from ancf.generated import multibody_kernels as mk
 from ancf.model import PlateModel
@@ -311,6 +311,63 @@ def test_every_modified_newton_step_ends_within_the_newton_tolerance(kind):
             s = new
     assert max(errors) < 1e-8 * system.length
     assert integ._stepper.factorizations < 200 * (0.5 if kind == "strip" else 2.5)   # and was carried
+
+
+SHARE = {"newton_share": TRUNCATION_SHARE, "newton_cap": TRUNCATION_CAP}     # a case's default
+
+
+def strip_or_mechanism(kind):
+    if kind == "strip":
+        return PlateModel(0.4, 0.2, 4e-4, 6, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")]), 1e-3
+    return mechanism("fixed"), 2e-3
+
+
+@pytest.mark.parametrize("kind", ["strip", "mechanism"])
+def test_with_a_truncation_share_each_step_ends_within_its_own_newton_tolerance(kind):
+    # Newton stopped at 0.3 % of each step's truncation error (ancf.case.Solver.truncation_share):
+    # from each state, the step's exact solution is within the tolerance the step's own
+    # truncation estimate gives (at that exact solution), though it is looser than tol in most
+    # steps, which then take fewer iterations.
+    system, dt = strip_or_mechanism(kind)
+    w = system.increment_weights()
+    exact = Integrator(system, dt, 0.8, newton="full", tol=1e-13, max_iter=80)
+    integ, plain = Integrator(system, dt, 0.8, **SHARE), Integrator(system, dt, 0.8)
+    s, p, ratios, loose = integ.initial_state(), plain.initial_state(), [], 0
+    with single_thread_blas():
+        for _ in range(200):
+            new, x = integ.advance(s, dt), exact.step(s, dt)
+            limit = integ._newton_tol(dt, x.acc, s.acc) * system.length
+            loose += limit > 2e-8 * system.length
+            ratios.append(np.linalg.norm(w * (new.u - x.u)) / limit)
+            s, p = new, plain.advance(p, dt)
+    assert max(ratios) < 1 and loose > 150      # measured 0.45 and 0.65; 167 and 200 steps
+    assert integ._stepper.iterations < 0.95 * plain._stepper.iterations    # 839 / 932, 1382 / 1483
+
+
+@pytest.mark.parametrize("kind,T", [("strip", 0.5), ("mechanism", 0.4)])
+def test_a_truncation_share_moves_the_tip_history_by_a_sliver_of_its_time_error(kind, T):
+    # The tip's history with Newton to a share of each step's truncation error against Newton
+    # to tol: they differ by a small part of what separates either from a run at dt / 4.
+    system, dt = strip_or_mechanism(kind)
+    if kind == "strip":
+        system = PlateModel(0.4, 0.2, 4e-4, 6, 1, 7554, 189e9, nu12=0.0, boundaries=[("p1=0", "clamped")],
+                            gravity=(0, 0, -9.81))
+    steps = round(T / dt)
+    _, fine = tip_history(system, 4 * steps, dt / 4)
+    _, z = tip_history(system, steps, dt)
+    _, zs = tip_history(system, steps, dt, **SHARE)
+    time_error, moved = np.abs(z - fine[3::4]).max(), np.abs(zs - z).max()
+    assert time_error > 1e-5 and 0 < moved < 0.05 * time_error     # measured 0.6 % and 0.1 %
+
+
+def test_the_python_reference_step_takes_the_same_truncation_share():
+    system = mechanism("fixed")
+    integ_c, zc = tip_history(system, 40, 2e-3, newton="full", **SHARE)
+    integ_p, zp = tip_history(system, 40, 2e-3, newton="full", compiled=False, **SHARE)
+    integ_e, ze = tip_history(system, 40, 2e-3, newton="full", compiled=False)
+    # each step within cap·length = 4e-8 m of its solution; without the share, to 4e-9 m
+    assert np.abs(zc - zp).max() < 40 * 4e-8 and np.abs(zp - ze).max() < 40 * 4e-8
+    assert integ_p.timing.iterations < integ_e.timing.iterations
 
 
 @pytest.mark.parametrize("error", [TypeError, KeyboardInterrupt])
