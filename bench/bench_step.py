@@ -11,6 +11,8 @@ factorisation, triangular solves, and what remains (Python around the step); New
 iterations and factorisations per step; the Newton matrix's storage. The plate drops from
 flat under gravity (the paper's 0.4 × 0.2 × 0.0004 m plate, dt = 2 ms, ρ∞ = 0.8), so the
 steps are those of a large motion; peak memory is the process's (ru_maxrss) after the mesh.
+Newton's tolerance is the case's, as `ancf run` takes it (no tol given: a share of each step's
+truncation error); --exact-tol: Newton to tol = 1e-8 in every step, as before 2026-12-18.
 """
 import argparse
 import dataclasses
@@ -25,12 +27,14 @@ from ancf.solvers import single_thread_blas
 from ancf.system import system_of
 
 
-def measure(case_name, n1, n2, newton, steps, compiled=True):
+def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False):
     case = load_case(case_name)
     case = dataclasses.replace(case, mesh=Mesh(n1, n2), damping=Damping()) if case_name == "free_plate" \
         else dataclasses.replace(case, mesh=Mesh(n1, n2))
     model = system_of(case)
-    integ = Integrator(model, 2e-3, 0.8, newton=newton, compiled=compiled)
+    share, cap = (0.0, 0.0) if exact_tol else case.solver.truncation_share
+    integ = Integrator(model, 2e-3, 0.8, newton=newton, tol=case.solver.step_tol, compiled=compiled,
+                       newton_share=share, newton_cap=cap)
     st = integ._stepper
     s = integ.initial_state()
     with single_thread_blas():
@@ -61,6 +65,7 @@ def main():
     ap.add_argument("--case", default="free_plate", help="bundled case (default free_plate, undamped)")
     ap.add_argument("--newton", default="full,modified")
     ap.add_argument("--python", action="store_true", help="also time the Python reference step (full Newton)")
+    ap.add_argument("--exact-tol", action="store_true", help="Newton to tol = 1e-8 in every step")
     args = ap.parse_args()
     blas = [i["internal_api"] for i in threadpool_info() if i["user_api"] == "blas"]
     print(f"BLAS: {blas} (one thread in the step); element kernels on OMP_NUM_THREADS (default all) cores\n")
@@ -73,7 +78,7 @@ def main():
         runs = [(newton,
                  True) for newton in args.newton.split(",")] + ([("full", False)] if args.python else [])
         for newton, compiled in runs:
-            r = measure(args.case, n1, n2, newton, steps, compiled)
+            r = measure(args.case, n1, n2, newton, steps, compiled, args.exact_tol)
             print(f"| {r['mesh']} | {r['dofs']} | {r['newton']} | {r['storage']} | {r['step_ms']:.2f} | "
                   f"{r['kernel_ms']:.2f} | {r['assembly_ms']:.2f} | {r['factor_ms']:.2f} | {r['solve_ms']:.2f} | "
                   f"{r['python_ms']:.2f} | {r['iterations']:.1f} | {r['factorizations']:.2f} | {r['rss_mb']:.0f} |",

@@ -83,7 +83,7 @@ def _collection_rows(t, names):
             n in enumerate(names)]
 
 
-FRAMES_AHEAD = 8       # frames handed to the writer process and not yet written, at most
+FRAMES_AHEAD = 16      # frames handed to the writer process and not yet written, at most
 PROCESS_MAX_UNKNOWNS = 50_000   # larger models write their frames in line (see VTKSeries)
 WRITER_GRACE_S = 60.0  # s a writer process that has its last frame may take to end
 
@@ -101,6 +101,10 @@ def _frame_writer(series, conn):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     series._conn.close()        # the parent's end: so that the parent's death is an EOF here
+    try:    # meshio's import (0.1 s) while the parent's first steps run (a failure: at the first frame)
+        import meshio  # noqa: F401
+    except Exception:                       # noqa: BLE001
+        pass
     failed = False
     try:
         while (item := conn.recv()) is not None:
@@ -154,6 +158,10 @@ class VTKSeries:
         self._process = self._conn = None
         self._pending = collections.deque()     # frames handed to the process, not yet answered
         self._in_line = model.n + model.m > PROCESS_MAX_UNKNOWNS or not _can_fork()
+        if not self._in_line:
+            # Started at once: begun at the first frame, its import held up the loaded plate's
+            # steps for 0.08 s, once FRAMES_AHEAD frames were waiting for it.
+            self._start()
 
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
