@@ -19,9 +19,9 @@ def _array(name, x, trailing):
 
 def beam_table(points, length):
     """t[o, g, k] = d^o s_k/dp^o at the points (the generated Hermite functions)."""
-    t = np.empty((len(points), 3, 4))
-    for g, p in enumerate(points):
-        _k.hermite(float(p), float(length), t[g])
+    p = np.ascontiguousarray(points, dtype=float)
+    t = np.empty((len(p), 3, 4))
+    _k.hermite_many(p, float(length), t)
     return np.ascontiguousarray(t.transpose(1, 0, 2))
 
 

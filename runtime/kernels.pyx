@@ -161,6 +161,13 @@ cdef class PlateKernels:
         _expect("out", (out.shape[0], out.shape[1]), (3, 4))
         self.hermite_(p, l, &out[0, 0])
 
+    def hermite_many(self, const double[::1] p, double l, double[:, :, ::1] out):
+        """hermite() at each p[i], into out[i] (n, 3, 4), in one call."""
+        _expect("out", (out.shape[0], out.shape[1], out.shape[2]), (p.shape[0], 3, 4))
+        cdef Py_ssize_t i
+        for i in range(p.shape[0]):
+            self.hermite_(p[i], l, &out[i, 0, 0])
+
     def mass16(self, double a, double b, double mu, double[:, ::1] M):
         """μ M̂_a ⊗ M̂_b (16 × 16); the element mass matrix is this ⊗ I3."""
         _expect("M", (M.shape[0], M.shape[1]), (16, 16))
@@ -242,7 +249,8 @@ element_energy, element_force, element_force_tangent = (PLATE.element_energy, PL
                                                         PLATE.element_force_tangent)
 energy_density, energy_gradient, energy_hessian = PLATE.energy_density, PLATE.energy_gradient, PLATE.energy_hessian
 strain_curvature, strain_curvature_many = PLATE.strain_curvature, PLATE.strain_curvature_many
-hermite, mass16, load16, rigidities = PLATE.hermite, PLATE.mass16, PLATE.load16, PLATE.rigidities
+hermite, hermite_many = PLATE.hermite, PLATE.hermite_many
+mass16, load16, rigidities = PLATE.mass16, PLATE.load16, PLATE.rigidities
 for _kind, _suffix in multibody_kernels.ORIENTATION_SUFFIXES.items():
     for _name in ("body_inertia", "body_frame", "joint", "joint_many"):
         globals()[_name + _suffix] = getattr(BODIES[_kind], _name)

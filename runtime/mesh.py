@@ -66,6 +66,17 @@ class PlateMesh:
         ids = m1 * self.n2 + m2
         return {"p1=0": ids[0], "p1=a": ids[-1], "p2=0": ids[:, 0], "p2=b": ids[:, -1]}[edge]
 
+    def locate_many(self, p1, p2):
+        """locate() of many points at once: (elements, local p1, local p2) arrays."""
+        p1, p2 = np.asarray(p1, dtype=float), np.asarray(p2, dtype=float)
+        outside = ~((p1 >= -1e-12) & (p1 <= self.a * (1 + 1e-12))
+                    & (p2 >= -1e-12) & (p2 <= self.b * (1 + 1e-12)))
+        if outside.any():
+            self.locate(p1[outside][0], p2[outside][0])     # (its error names the first)
+        m1 = np.minimum((p1 / self.da).astype(int), self.n1 - 1)     # (truncated, as int() does)
+        m2 = np.minimum((p2 / self.db).astype(int), self.n2 - 1)
+        return m1 * self.n2 + m2, p1 - m1 * self.da, p2 - m2 * self.db
+
     def locate(self, p1, p2):
         """(element, local p1, local p2) of a material point; points on edges belong to the
         element below them, so the far edges are found."""

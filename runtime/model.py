@@ -9,7 +9,7 @@ import scipy.sparse as sps
 
 from ancf import damping as damping_model
 from ancf.assembly import Assembler
-from ancf.element import PlateElement, gauss_rule, rigidities, shape_functions
+from ancf.element import PlateElement, beam_table, gauss_rule, rigidities, shape_functions
 from ancf.mesh import NODAL, PlateMesh
 from ancf.system import Residual
 
@@ -252,11 +252,15 @@ class PlateModel:
     def point_matrix(self, points, order=(0, 0)):
         """Sparse (3·npts, n_dof) map of global coordinates to positions at material points
         (or, with order = (o1, o2), to the derivatives ∂^(o1+o2) r / ∂p1^o1 ∂p2^o2 there)."""
-        n = len(points)
-        where = [self.mesh.locate(p1, p2) for p1, p2 in points]
-        S = np.array([shape_functions(l1, l2, self.mesh.da, self.mesh.db, order) for _, l1, l2 in where])
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        n = len(p)
+        elements, l1, l2 = self.mesh.locate_many(p[:, 0], p[:, 1])
+        # S[i, 4k + l] = s_k^(o1)(l1_i) s_l^(o2)(l2_i), as shape_functions gives it, for all points at once
+        ta = beam_table(l1, self.mesh.da)[order[0]]
+        tb = beam_table(l2, self.mesh.db)[order[1]]
+        S = (ta[:, :, None] * tb[:, None, :]).reshape(n, 16)
         # Row 3i + c takes the 16 shape-function values on the c-components of point i's element.
-        cols = self.mesh.dofs[[e for e, _, _ in where]].reshape(n, 16, 3).transpose(0, 2, 1)
+        cols = self.mesh.dofs[elements].reshape(n, 16, 3).transpose(0, 2, 1)
         rows = np.broadcast_to(np.arange(3 * n).reshape(n, 3, 1), cols.shape)
         vals = np.broadcast_to(S.reshape(n, 1, 16), cols.shape)
         return sps.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * n, self.mesh.n_dof))

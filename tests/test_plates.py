@@ -123,3 +123,29 @@ def test_reference_state_interpolates_the_flat_plate():
     pos = (m.point_matrix(pts) @ m.x0).reshape(-1, 3)
     assert np.abs(pos - np.c_[pts, np.zeros(20)]).max() < 1e-15
     assert abs(m.strain_energy(m.u0())) < 1e-20 and np.abs(m.internal_force(m.u0())).max() < 1e-6
+
+
+def test_the_point_maps_derivatives_are_those_of_the_positions():
+    # point_matrix(points, order) against central differences of point_matrix(points) on a
+    # deformed plate, at points inside elements (the map is bicubic there; C¹ across edges),
+    # and the far edges' points found (they belong to the elements below them).
+    m = PlateModel(0.4, 0.2, 4e-4, 5, 3, 7554, 189e9, nu12=0.3)
+    rng = np.random.default_rng(4)
+    x = m.x0 + 1e-2 * rng.standard_normal(m.x0.shape)
+    cells = rng.integers(0, [5, 3], (30, 2))
+    pts = (cells + rng.uniform(0.1, 0.9, (30, 2))) * [0.08, 0.2 / 3]
+    h = 1e-4
+
+    def at(shift, order=(0, 0)):
+        return (m.point_matrix(pts + shift, order) @ x).reshape(-1, 3)
+    e1, e2 = np.array([h, 0.0]), np.array([0.0, h])
+    expected = {(1, 0): (at(e1) - at(-e1)) / (2 * h), (0, 1): (at(e2) - at(-e2)) / (2 * h),
+                (2, 0): (at(e1) - 2 * at(0 * e1) + at(-e1)) / h**2,
+                (0, 2): (at(e2) - 2 * at(0 * e2) + at(-e2)) / h**2,
+                (1, 1): (at(e1 + e2) - at(e1 - e2) - at(e2 - e1) + at(-e1 - e2)) / (4 * h * h)}
+    for order, fd in expected.items():
+        assert np.abs(at(0 * e1, order) - fd).max() < 1e-5 * np.abs(fd).max(), order    # (h² terms: 1e-6)
+    corners = (m.point_matrix([(0.4, 0.2), (0.0, 0.0)]) @ m.x0).reshape(-1, 3)
+    assert np.abs(corners - [[0.4, 0.2, 0.0], [0.0, 0.0, 0.0]]).max() < 1e-15
+    with pytest.raises(ValueError, match=r"point \(0.5, 0.1\) is outside the 0.4 × 0.2 plate"):
+        m.point_matrix([(0.1, 0.1), (0.5, 0.1)])
