@@ -172,8 +172,8 @@ class Solver:
         and no tol given, Newton stops at TRUNCATION_SHARE of each step's estimated truncation
         error, between step_tol and TRUNCATION_CAP (relative to the plate's size): solving a step
         far closer than its time discretisation is right costs iterations and changes little
-        (the loaded plate: 13 % fewer iterations; its tip history moves by 1 % of its dt = 2 ms
-        error). (0, 0): Newton to step_tol."""
+        (the loaded plate: 13 % fewer iterations; its tip history moves by 1.4 % of its dt = 2 ms
+        error; bench/newton_share.py). (0, 0): Newton to step_tol."""
         if self.tol_time or self.tol is not None:
             return 0.0, 0.0
         return TRUNCATION_SHARE, TRUNCATION_CAP
