@@ -9,7 +9,15 @@ import numpy as np
 from ancf import resume, system
 from ancf.dynamic import Integrator, StepControl
 from ancf.guard import Interrupted, describe, signal_name, step_signals
-from ancf.output import Recorder, VTKSeries, body_records, component_plot, point_records, write_summary
+from ancf.output import (
+    FigureProcess,
+    Recorder,
+    VTKSeries,
+    body_records,
+    component_plot,
+    point_records,
+    write_summary,
+)
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
 
 
@@ -109,6 +117,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                        solver.step_tol, solver.max_iter, newton_share=share, newton_cap=cap)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
+    # Matplotlib is imported by a process of its own while the steps run (ended by the plot
+    # below, or at exit if something escapes before it: it is daemonic)
+    figures = FigureProcess(model) if plot else None
     t0 = time.perf_counter()
     if start is None:
         resume.discard(out)
@@ -214,9 +225,11 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         summary["signal"] = signal_name(stop.signum)
     if plot:
         try:
-            rec.plot(title)
+            rec.plot(title, figures)
         except OSError as err:
             summary["plot_error"] = f"the figures in {Path(out)} could not be written: {describe(err)}"
+        finally:
+            figures.close()
         info = rec.plot_info
         if info and (info["points_drawn"] < info["points"] or info["samples_drawn"] < info["samples"]):
             summary["plot"] = info      # the figures show a part: say which

@@ -9,6 +9,7 @@ import collections
 import csv
 import json
 import multiprocessing
+import os
 import pickle
 import signal
 import time
@@ -443,9 +444,10 @@ class Recorder:
             for fh in self._files:
                 fh.close()
 
-    def plot(self, title=""):
+    def plot(self, title="", figures=None):
         """displacements.png (the points' displacements against time, as the paper's Fig. 9)
-        and trajectory.png (their paths in space, as Fig. 8)."""
+        and trajectory.png (their paths in space, as Fig. 8); drawn by `figures` (a
+        FigureProcess) when given."""
         if not self.times or not self.points:
             return None
         # Many points or rows cost minutes of Matplotlib and show nothing more: draw the
@@ -458,26 +460,128 @@ class Recorder:
             title = f"{title}\n(the first {shown} of {len(self.points)} output points)".lstrip()
         t = np.array(self.times)[rows]
         pos = np.array([self.positions[i][:shown] for i in rows])
-        d = pos - self.ref[None, :shown]
-        path = self.out / "displacements.png"
-        component_plot(path,
-                       [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(self.points[:shown])],
-                       "u{} (m)", title)
-        import matplotlib.pyplot as plt
-        # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
-        fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
-        for i, p in enumerate(self.points[:shown]):
-            axes[0].plot(pos[:, i, 0], pos[:, i, 2], label=f"p = ({p[0]:g}, {p[1]:g})")
-            axes[1].plot(pos[:, i, 1], pos[:, i, 2])
-        for ax, (h, name) in zip(axes, (("x", "side view"), ("y", "front view"))):
-            ax.set_xlabel(f"{h} (m)")
-            ax.set_ylabel("z (m)")
-            ax.set_title(name)
-            ax.grid(True, alpha=0.3)
-        axes[0].set_aspect("equal", adjustable="datalim")
-        axes[0].legend(fontsize=8)
-        fig.suptitle(title)
-        fig.tight_layout()
-        fig.savefig(self.out / "trajectory.png", dpi=110)
-        plt.close(fig)
-        return path
+        args = (self.out, title, self.points[:shown], t, pos, pos - self.ref[None, :shown])
+        return figures.draw(run_figures, *args) if figures is not None else run_figures(*args)
+
+
+def run_figures(out, title, points, t, pos, d):
+    """A run's displacements.png and trajectory.png, of positions pos (n, points, 3) and
+    displacements d at times t."""
+    path = Path(out) / "displacements.png"
+    component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(points)],
+                   "u{} (m)", title)
+    import matplotlib.pyplot as plt
+    # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
+    for i, p in enumerate(points):
+        axes[0].plot(pos[:, i, 0], pos[:, i, 2], label=f"p = ({p[0]:g}, {p[1]:g})")
+        axes[1].plot(pos[:, i, 1], pos[:, i, 2])
+    for ax, (h, name) in zip(axes, (("x", "side view"), ("y", "front view"))):
+        ax.set_xlabel(f"{h} (m)")
+        ax.set_ylabel("z (m)")
+        ax.set_title(name)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_aspect("equal", adjustable="datalim")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(Path(out) / "trajectory.png", dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _figure_worker(conn, parent_end):
+    """The figure process: Matplotlib's import, then one job from conn (function, args), its
+    answer ("done", result) or ("error", err) sent back with the warnings it raised (the
+    parent raises them again, so that they are counted as in line). It ends when the parent
+    closes or dies."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    parent_end.close()
+    try:
+        os.nice(19)     # the import takes what the steps and the VTK writer leave of the cores
+    except OSError:
+        pass
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+    except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
+        pass
+    try:
+        job = conn.recv()
+        if job is None:
+            return
+        function, args = job
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                answer = ("done", function(*args))
+            except Exception as err:        # noqa: BLE001 (the parent raises it)
+                answer = ("error", _portable(err))
+        conn.send((*answer, [_portable_warning(w) for w in caught]))
+    except (EOFError, OSError):             # the parent is gone
+        pass
+
+
+def _portable_warning(w):
+    """(category, message, filename, lineno) of a caught warning, the category a UserWarning
+    if it cannot make the way through a pipe."""
+    category = w.category
+    try:
+        pickle.loads(pickle.dumps(category))
+    except Exception:                       # noqa: BLE001
+        category = UserWarning
+    return category, str(w.message), w.filename, w.lineno
+
+
+class FigureProcess:
+    """A forked process that imports Matplotlib while a run's steps go on and then draws its
+    figures: the import is 1.0 s of the loaded plate's 5 s command (its two figures 1.3 s).
+    `draw(function, *args)` runs function(*args) there once and returns its result, or
+    raises its exception. Without fork (Dask workers, not POSIX), for models of more than
+    PROCESS_MAX_UNKNOWNS unknowns (see VTKSeries), or with the process gone, the figures are
+    drawn in line."""
+
+    def __init__(self, model):
+        self._conn = self._process = None
+        if model.n + model.m <= PROCESS_MAX_UNKNOWNS and _can_fork():
+            self._conn, child = multiprocessing.Pipe()
+            self._process = multiprocessing.get_context("fork").Process(
+                target=_figure_worker, args=(child, self._conn), name="ancf-figures", daemon=True)
+            with warnings.catch_warnings():     # (see VTKSeries._start)
+                warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
+                self._process.start()
+            child.close()
+
+    def draw(self, function, *args):
+        answer = None
+        if self._conn is not None:
+            try:
+                self._conn.send((function, args))
+                answer = self._conn.recv()
+            except (EOFError, OSError):     # gone (killed, out of memory): in line
+                answer = None
+            finally:
+                self.close(wait=True)
+        if answer is None:
+            return function(*args)
+        kind, value, caught = answer
+        for category, message, filename, lineno in caught:
+            warnings.warn_explicit(message, category, filename, lineno)
+        if kind == "error":
+            raise value
+        return value
+
+    def close(self, wait=False):
+        """End the process: at once, or (wait) once it has sent its answer and ends."""
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+        if self._process is not None:
+            if wait:
+                self._process.join(WRITER_GRACE_S)
+            if self._process.is_alive():
+                self._process.kill()
+            self._process.join()
+            self._process = None

@@ -12,9 +12,12 @@ import time
 from pathlib import Path
 
 import pytest
+import tomllib
 
-from ancf.case import load_case
+import ancf.output
+from ancf.case import load_case, parse_case
 from ancf.cli import main
+from ancf.commands import run
 
 FREE = Path(load_case("free_plate").source).read_text()
 
@@ -195,3 +198,54 @@ def _umask():
     old = os.umask(0)
     os.umask(old)
     return old
+
+
+# ----------------------------------------------------------------------------- the figures
+
+SHORT = FREE.replace("t_end = 1.0", "t_end = 0.02")
+REAL_FIGURES = ancf.output.run_figures
+
+
+def drawn_where(out, *args):
+    """run_figures, noting the drawing process's id (module level: it goes through the pipe)."""
+    (Path(out) / "drawn_by").write_text(str(os.getpid()))
+    return REAL_FIGURES(out, *args)
+
+
+def test_the_figures_are_drawn_by_a_process_of_their_own_as_in_line(tmp_path, monkeypatch):
+    # Matplotlib's import (1 s) runs in a process beside the steps, which then draws the
+    # figures; where there is no fork they are drawn in line, the same to the byte.
+    monkeypatch.setattr(ancf.output, "run_figures", drawn_where)
+    run(parse_case(tomllib.loads(SHORT)), tmp_path / "p", progress=False)
+    monkeypatch.setattr(ancf.output, "_can_fork", lambda: False)
+    run(parse_case(tomllib.loads(SHORT)), tmp_path / "l", progress=False)
+    assert int((tmp_path / "p" / "drawn_by").read_text()) != os.getpid()
+    assert int((tmp_path / "l" / "drawn_by").read_text()) == os.getpid()
+    for name in ("displacements.png", "trajectory.png"):
+        assert (tmp_path / "p" / name).read_bytes() == (tmp_path / "l" / name).read_bytes(), name
+
+
+def test_a_figure_that_cannot_be_written_is_reported_from_the_figure_process(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    def full(self, path, *args, **kw):
+        raise OSError(28, "No space left on device", str(path))
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    s = run(parse_case(tomllib.loads(SHORT)), tmp_path / "o", progress=False)
+    assert s["status"] == "ok" and s["plot_error"] == (f"the figures in {tmp_path / 'o'} could not be written: "
+                                                       f"{tmp_path / 'o' / 'displacements.png'}: No space left on device")
+
+
+def test_the_figures_are_drawn_in_line_when_their_process_is_gone(tmp_path, monkeypatch):
+    real_init = ancf.output.FigureProcess.__init__
+
+    def killed(self, model):
+        real_init(self, model)
+        os.kill(self._process.pid, signal.SIGKILL)
+        self._process.join()
+    monkeypatch.setattr(ancf.output.FigureProcess, "__init__", killed)
+    monkeypatch.setattr(ancf.output, "run_figures", drawn_where)
+    s = run(parse_case(tomllib.loads(SHORT)), tmp_path / "o", progress=False)
+    assert s["status"] == "ok" and "plot_error" not in s
+    assert int((tmp_path / "o" / "drawn_by").read_text()) == os.getpid()
+    assert (tmp_path / "o" / "displacements.png").stat().st_size > 10_000
