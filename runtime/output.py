@@ -562,8 +562,10 @@ class FigureProcess:
                 answer = self._conn.recv()
             except (EOFError, OSError):     # gone (killed, out of memory): in line
                 answer = None
-            finally:
-                self.close(wait=True)
+            except BaseException:           # (Ctrl-C while it draws: ended at once)
+                self.close()
+                raise
+            self.close(wait=True)
         if answer is None:
             return function(*args)
         kind, value, caught = answer
