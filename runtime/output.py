@@ -460,16 +460,23 @@ class Recorder:
             title = f"{title}\n(the first {shown} of {len(self.points)} output points)".lstrip()
         t = np.array(self.times)[rows]
         pos = np.array([self.positions[i][:shown] for i in rows])
-        args = (self.out, title, self.points[:shown], t, pos, pos - self.ref[None, :shown])
-        return figures.draw(run_figures, *args) if figures is not None else run_figures(*args)
+        points = self.points[:shown]
+        jobs = [(displacement_figure, (self.out, title, points, t, pos - self.ref[None, :shown])),
+                (trajectory_figure, (self.out, title, points, pos))]
+        (path, _) = figures.draw(jobs) if figures is not None else [f(*args) for f, args in jobs]
+        return path
 
 
-def run_figures(out, title, points, t, pos, d):
-    """A run's displacements.png and trajectory.png, of positions pos (n, points, 3) and
-    displacements d at times t."""
+def displacement_figure(out, title, points, t, d):
+    """displacements.png: the displacements d (n, points, 3) at times t."""
     path = Path(out) / "displacements.png"
     component_plot(path, [(f"p = ({p[0]:g}, {p[1]:g})", t, d[:, i]) for i, p in enumerate(points)],
                    "u{} (m)", title)
+    return path
+
+
+def trajectory_figure(out, title, points, pos):
+    """trajectory.png: the paths of the positions pos (n, points, 3)."""
     import matplotlib.pyplot as plt
     # The points' paths in space, seen from the side and from the front (the paper's Fig. 8).
     fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
@@ -485,16 +492,45 @@ def run_figures(out, title, points, t, pos, d):
     axes[0].legend(fontsize=8)
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(Path(out) / "trajectory.png", dpi=110)
+    path = Path(out) / "trajectory.png"
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
+def _answer(function, args):
+    """("done", result) or ("error", err) of function(*args), with the warnings it raised."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            answer = ("done", function(*args))
+        except Exception as err:            # noqa: BLE001 (the parent raises it)
+            answer = ("error", _portable(err))
+    return (*answer, [_portable_warning(w) for w in caught])
+
+
+def _forked_answer(function, args):
+    """(pid, pipe) of a fork of this process that writes _answer(function, args) to the pipe."""
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:                            # (os._exit: none of the parent's exit handlers)
+        os.close(r)
+        code = 1
+        try:
+            with os.fdopen(w, "wb") as fh:
+                fh.write(pickle.dumps(_answer(function, args)))
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
 def _figure_worker(conn, parent_end):
-    """The figure process: Matplotlib's import, then one job from conn (function, args), its
-    answer ("done", result) or ("error", err) sent back with the warnings it raised (the
-    parent raises them again, so that they are counted as in line). It ends when the parent
-    closes or dies."""
+    """The figure process: Matplotlib's import, then one list of jobs from conn [(function,
+    args)], drawn side by side (the first here, each other in a fork of this process), and
+    their answers sent back, each with the warnings it raised (the parent raises them again,
+    so that they are counted as in line). It ends when the parent closes or dies."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     parent_end.close()
@@ -509,18 +545,19 @@ def _figure_worker(conn, parent_end):
     except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
         pass
     try:
-        job = conn.recv()
-        if job is None:
+        jobs = conn.recv()
+        if jobs is None:
             return
-        function, args = job
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            try:
-                answer = ("done", function(*args))
-            except Exception as err:        # noqa: BLE001 (the parent raises it)
-                answer = ("error", _portable(err))
-        conn.send((*answer, [_portable_warning(w) for w in caught]))
-    except (EOFError, OSError):             # the parent is gone
+        forks = [_forked_answer(function, args) for function, args in jobs[1:]]
+        answers = [_answer(*jobs[0])]
+        for pid, pipe in forks:
+            with os.fdopen(pipe, "rb") as fh:
+                data = fh.read()
+            os.waitpid(pid, 0)
+            answers.append(pickle.loads(data) if data else
+                           ("error", RuntimeError("a figure's process ended without drawing it"), []))
+        conn.send(answers)
+    except (EOFError, OSError):             # the parent is gone (or fork failed: the parent draws in line)
         pass
 
 
@@ -537,11 +574,11 @@ def _portable_warning(w):
 
 class FigureProcess:
     """A forked process that imports Matplotlib while a run's steps go on and then draws its
-    figures: the import is 1.0 s of the loaded plate's 5 s command (its two figures 1.3 s).
-    `draw(function, *args)` runs function(*args) there once and returns its result, or
-    raises its exception. Without fork (Dask workers, not POSIX), for models of more than
-    PROCESS_MAX_UNKNOWNS unknowns (see VTKSeries), or with the process gone, the figures are
-    drawn in line."""
+    figures side by side: the import is 1.0 s of the loaded plate's 5 s command, its two
+    figures 0.6 and 0.7 s. `draw(jobs)` runs each function(*args) of [(function, args)] there,
+    once, and returns their results, or raises the first one's exception. Without fork (Dask
+    workers, not POSIX), for models of more than PROCESS_MAX_UNKNOWNS unknowns (see
+    VTKSeries), or with the process gone, the figures are drawn in line."""
 
     def __init__(self, model):
         self._conn = self._process = None
@@ -554,26 +591,27 @@ class FigureProcess:
                 self._process.start()
             child.close()
 
-    def draw(self, function, *args):
-        answer = None
+    def draw(self, jobs):
+        answers = None
         if self._conn is not None:
             try:
-                self._conn.send((function, args))
-                answer = self._conn.recv()
+                self._conn.send(list(jobs))
+                answers = self._conn.recv()
             except (EOFError, OSError):     # gone (killed, out of memory): in line
-                answer = None
+                answers = None
             except BaseException:           # (Ctrl-C while it draws: ended at once)
                 self.close()
                 raise
             self.close(wait=True)
-        if answer is None:
-            return function(*args)
-        kind, value, caught = answer
-        for category, message, filename, lineno in caught:
-            warnings.warn_explicit(message, category, filename, lineno)
-        if kind == "error":
-            raise value
-        return value
+        if answers is None:
+            return [function(*args) for function, args in jobs]
+        for _, _, caught in answers:
+            for category, message, filename, lineno in caught:
+                warnings.warn_explicit(message, category, filename, lineno)
+        for kind, value, _ in answers:
+            if kind == "error":
+                raise value
+        return [value for _, value, _ in answers]
 
     def close(self, wait=False):
         """End the process: at once, or (wait) once it has sent its answer and ends."""

@@ -203,24 +203,40 @@ def _umask():
 # ----------------------------------------------------------------------------- the figures
 
 SHORT = FREE.replace("t_end = 1.0", "t_end = 0.02")
-REAL_FIGURES = ancf.output.run_figures
+REAL = {name: getattr(ancf.output, name) for name in ("displacement_figure", "trajectory_figure")}
 
 
-def drawn_where(out, *args):
-    """run_figures, noting the drawing process's id (module level: it goes through the pipe)."""
-    (Path(out) / "drawn_by").write_text(str(os.getpid()))
-    return REAL_FIGURES(out, *args)
+def displacements_where(out, *args):
+    """The figure, noting the drawing process's id (module level: it goes through the pipe)."""
+    (Path(out) / "drawn_by_displacements").write_text(str(os.getpid()))
+    return REAL["displacement_figure"](out, *args)
 
 
-def test_the_figures_are_drawn_by_a_process_of_their_own_as_in_line(tmp_path, monkeypatch):
-    # Matplotlib's import (1 s) runs in a process beside the steps, which then draws the
-    # figures; where there is no fork they are drawn in line, the same to the byte.
-    monkeypatch.setattr(ancf.output, "run_figures", drawn_where)
+def trajectory_where(out, *args):
+    (Path(out) / "drawn_by_trajectory").write_text(str(os.getpid()))
+    return REAL["trajectory_figure"](out, *args)
+
+
+def note_where(monkeypatch):
+    monkeypatch.setattr(ancf.output, "displacement_figure", displacements_where)
+    monkeypatch.setattr(ancf.output, "trajectory_figure", trajectory_where)
+
+
+def drawn_by(out):
+    return [int((out / f"drawn_by_{name}").read_text()) for name in ("displacements", "trajectory")]
+
+
+def test_the_figures_are_drawn_by_processes_of_their_own_as_in_line(tmp_path, monkeypatch):
+    # Matplotlib's import (1 s) runs in a process beside the steps, which then draws the two
+    # figures side by side (one in a fork of itself); where there is no fork they are drawn
+    # in line, the same to the byte.
+    note_where(monkeypatch)
     run(parse_case(tomllib.loads(SHORT)), tmp_path / "p", progress=False)
     monkeypatch.setattr(ancf.output, "_can_fork", lambda: False)
     run(parse_case(tomllib.loads(SHORT)), tmp_path / "l", progress=False)
-    assert int((tmp_path / "p" / "drawn_by").read_text()) != os.getpid()
-    assert int((tmp_path / "l" / "drawn_by").read_text()) == os.getpid()
+    a, b = drawn_by(tmp_path / "p")
+    assert os.getpid() not in (a, b) and a != b
+    assert drawn_by(tmp_path / "l") == [os.getpid()] * 2
     for name in ("displacements.png", "trajectory.png"):
         assert (tmp_path / "p" / name).read_bytes() == (tmp_path / "l" / name).read_bytes(), name
 
@@ -244,8 +260,8 @@ def test_the_figures_are_drawn_in_line_when_their_process_is_gone(tmp_path, monk
         os.kill(self._process.pid, signal.SIGKILL)
         self._process.join()
     monkeypatch.setattr(ancf.output.FigureProcess, "__init__", killed)
-    monkeypatch.setattr(ancf.output, "run_figures", drawn_where)
+    note_where(monkeypatch)
     s = run(parse_case(tomllib.loads(SHORT)), tmp_path / "o", progress=False)
     assert s["status"] == "ok" and "plot_error" not in s
-    assert int((tmp_path / "o" / "drawn_by").read_text()) == os.getpid()
+    assert drawn_by(tmp_path / "o") == [os.getpid()] * 2
     assert (tmp_path / "o" / "displacements.png").stat().st_size > 10_000
