@@ -94,14 +94,44 @@ def _can_fork():
     return "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon
 
 
-def _frame_writer(series, conn):
-    """The writer process: frames from conn until None, one answer a frame, in order ("done",
-    or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
-    so it has the series as the parent had it; the parent's signals are not its own (it
-    ends when the parent closes or dies)."""
+def _fork(target, name, *args):
+    """(the parent's end of a pipe, the process): a forked daemonic process running
+    target(*args, its end of the pipe, the parent's end), which it must close (_in_child)."""
+    conn, child = multiprocessing.Pipe()
+    process = multiprocessing.get_context("fork").Process(target=target, args=(*args, child, conn), name=name,
+                                                          daemon=True)
+    with warnings.catch_warnings():     # Python 3.12+: the steps' BLAS/OpenMP threads do
+        warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
+        process.start()                 # not run in the child, which only writes files
+    child.close()
+    return conn, process
+
+
+def _in_child(parent_end):
+    """A forked worker's start: the parent's signals are not its own (it ends when the parent
+    closes or dies), and the parent's end of the pipe closed, so that its death is an EOF."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    series._conn.close()        # the parent's end: so that the parent's death is an EOF here
+    parent_end.close()
+
+
+def _stop(conn, process, wait=True):
+    """Close the pipe to a forked worker and end it: once it reads the end of its input
+    (wait, up to WRITER_GRACE_S), or at once."""
+    if conn is not None:
+        conn.close()
+    if wait:
+        process.join(WRITER_GRACE_S)
+    if process.is_alive():              # (not waited for, or stuck: no job takes that long)
+        process.kill()
+    process.join()
+
+
+def _frame_writer(series, conn, parent_end):
+    """The writer process: frames from conn until None, one answer a frame, in order ("done",
+    or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
+    so it has the series as the parent had it."""
+    _in_child(parent_end)
     try:    # meshio's import (0.1 s) while the parent's first steps run (a failure: at the first frame)
         import meshio  # noqa: F401
     except Exception:                       # noqa: BLE001
@@ -200,25 +230,12 @@ class VTKSeries:
         self._pending.append((t, names))
 
     def _start(self):
-        self._conn, child = multiprocessing.Pipe()
-        self._process = multiprocessing.get_context("fork").Process(
-            target=_frame_writer, args=(self, child), name="ancf-vtk", daemon=True)
-        with warnings.catch_warnings():     # Python 3.12+: the steps' BLAS/OpenMP threads do
-            warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
-            self._process.start()           # not run in the child, which only writes files
-        child.close()
+        self._conn, self._process = _fork(_frame_writer, "ancf-vtk", self)
 
     def _end(self, kill=False):
         """The writer process ended: at once (kill), or once it reads the end of its input."""
-        if self._conn is not None:
-            self._conn.close()
-            self._conn = None
-        if kill:
-            self._process.kill()
-        self._process.join(WRITER_GRACE_S)
-        if self._process.is_alive():        # (stuck: no frame takes that long)
-            self._process.kill()
-            self._process.join()
+        _stop(self._conn, self._process, wait=not kill)
+        self._conn = None
 
     def _abandon(self):
         self._end(kill=True)
@@ -463,7 +480,7 @@ class Recorder:
         points = self.points[:shown]
         jobs = [(displacement_figure, (self.out, title, points, t, pos - self.ref[None, :shown])),
                 (trajectory_figure, (self.out, title, points, pos))]
-        (path, _) = figures.draw(jobs) if figures is not None else [f(*args) for f, args in jobs]
+        (path, _) = figures.draw(jobs) if figures is not None else _in_line(jobs)
         return path
 
 
@@ -526,14 +543,16 @@ def _forked_answer(function, args):
     return pid, r
 
 
+def _in_line(jobs):
+    return [function(*args) for function, args in jobs]
+
+
 def _figure_worker(conn, parent_end):
     """The figure process: Matplotlib's import, then one list of jobs from conn [(function,
     args)], drawn side by side (the first here, each other in a fork of this process), and
     their answers sent back, each with the warnings it raised (the parent raises them again,
-    so that they are counted as in line). It ends when the parent closes or dies."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    parent_end.close()
+    so that they are counted as in line)."""
+    _in_child(parent_end)
     try:
         os.nice(19)     # the import takes what the steps and the VTK writer leave of the cores
     except OSError:
@@ -583,13 +602,7 @@ class FigureProcess:
     def __init__(self, model):
         self._conn = self._process = None
         if model.n + model.m <= PROCESS_MAX_UNKNOWNS and _can_fork():
-            self._conn, child = multiprocessing.Pipe()
-            self._process = multiprocessing.get_context("fork").Process(
-                target=_figure_worker, args=(child, self._conn), name="ancf-figures", daemon=True)
-            with warnings.catch_warnings():     # (see VTKSeries._start)
-                warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
-                self._process.start()
-            child.close()
+            self._conn, self._process = _fork(_figure_worker, "ancf-figures")
 
     def draw(self, jobs):
         answers = None
@@ -604,7 +617,7 @@ class FigureProcess:
                 raise
             self.close(wait=True)
         if answers is None:
-            return [function(*args) for function, args in jobs]
+            return _in_line(jobs)
         for _, _, caught in answers:
             for category, message, filename, lineno in caught:
                 warnings.warn_explicit(message, category, filename, lineno)
@@ -615,13 +628,6 @@ class FigureProcess:
 
     def close(self, wait=False):
         """End the process: at once, or (wait) once it has sent its answer and ends."""
-        if self._conn is not None:
-            self._conn.close()
-            self._conn = None
         if self._process is not None:
-            if wait:
-                self._process.join(WRITER_GRACE_S)
-            if self._process.is_alive():
-                self._process.kill()
-            self._process.join()
-            self._process = None
+            _stop(self._conn, self._process, wait)
+        self._conn = self._process = None
