@@ -40,6 +40,17 @@ def mesh_option(text):
 
 def _simulation(command):
     def run(args):
+        # `run` forks its figure process first: Matplotlib's import (1 s) then has the idle
+        # core while this one imports the rest and builds the model; the fork is small.
+        from ancf.workers import FigureProcess
+        figures = FigureProcess() if command == "run" else None
+        try:
+            return simulation(args, figures)
+        finally:
+            if figures is not None:
+                figures.close()         # (drawn, or not needed: at once)
+
+    def simulation(args, figures):
         import dataclasses
 
         from ancf import budget
@@ -88,8 +99,10 @@ def _simulation(command):
                 with terminate_as_interrupt(), output_folder(out, base):
                     if resume is not None:
                         from ancf.resume import resume as go_on
-                        go_on(out, args.case, args.mesh, progress=not args.quiet)
+                        go_on(out, args.case, args.mesh, progress=not args.quiet, figures=figures)
                     else:
+                        if figures is not None:
+                            extra["figures"] = figures
                         COMMANDS[command](case, out, progress=not args.quiet, **extra)
             except (OutputError, CaseError, ResumeError) as err:       # nothing was computed
                 code, message = 2, str(err)

@@ -10,7 +10,6 @@ from ancf import resume, system
 from ancf.dynamic import Integrator, StepControl
 from ancf.guard import Interrupted, describe, signal_name, step_signals
 from ancf.output import (
-    FigureProcess,
     Recorder,
     VTKSeries,
     body_records,
@@ -19,6 +18,7 @@ from ancf.output import (
     write_summary,
 )
 from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
+from ancf.workers import FigureProcess
 
 
 def _base_summary(case, command):
@@ -105,12 +105,15 @@ def _modes(case, out, progress):
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
-             progress=True, title="", summary=None, fields=(), case=None, start=None):
+             progress=True, title="", summary=None, fields=(), case=None, start=None, figures=None):
     """Integrate from rest at the reference state to solver.t_end; returns the summary.
 
     On failure the summary says so (status, error) and the files written so far stay.
     case (the Case being run) makes the run resumable: DIR/case.json and checkpoints in
     DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
+    figures: the ancf.workers.FigureProcess to draw the figures (`ancf run` forks it before
+    its imports), else one is forked here; it is ended when the figures are drawn, or at once
+    without `plot`.
     """
     share, cap = solver.truncation_share
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
@@ -119,7 +122,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
     # Matplotlib is imported by a process of its own while the steps run (ended by the plot
     # below, or at exit if something escapes before it: it is daemonic)
-    figures = FigureProcess(model) if plot else None
+    if not plot and figures is not None:
+        figures.close()
+    figures = (figures or FigureProcess(model)) if plot else None
     t0 = time.perf_counter()
     if start is None:
         resume.discard(out)
@@ -246,16 +251,17 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     return summary
 
 
-def run(case, out="out", progress=True, start=None):
+def run(case, out="out", progress=True, start=None, figures=None):
     """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG,
-    and what `ancf run --resume` needs (ancf.resume). start: a checkpoint in `out` to go on from."""
+    and what `ancf run --resume` needs (ancf.resume). start: a checkpoint in `out` to go on from;
+    figures: a FigureProcess to draw the figures (see simulate)."""
     model = system.system_of(case)
     o = case.output
     summary = _base_summary(case, "run")
     if start is not None:
         summary["resumed_from"] = start.state.t
     return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
-                    case.title or "", summary, o.fields, case=case, start=start)
+                    case.title or "", summary, o.fields, case=case, start=start, figures=figures)
 
 
 def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2)), scheduler=None,

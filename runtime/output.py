@@ -8,18 +8,15 @@ flush a row cost three system calls a step).
 import collections
 import csv
 import json
-import multiprocessing
-import os
-import pickle
-import signal
 import time
-import warnings
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ancf import workers
 from ancf.fields import FieldSampler, Positions, body_frames, body_mesh, columns, velocity_of
+from ancf.workers import can_fork, fork, in_child, in_line, portable, stop
 
 
 def point_records(model, points, x):
@@ -85,53 +82,13 @@ def _collection_rows(t, names):
 
 
 FRAMES_AHEAD = 16      # frames handed to the writer process and not yet written, at most
-PROCESS_MAX_UNKNOWNS = 50_000   # larger models write their frames in line (see VTKSeries)
-WRITER_GRACE_S = 60.0  # s a writer process that has its last frame may take to end
-
-
-def _can_fork():
-    # A daemonic process (a Dask worker) may not have children; fork is POSIX only.
-    return "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon
-
-
-def _fork(target, name, *args):
-    """(the parent's end of a pipe, the process): a forked daemonic process running
-    target(*args, its end of the pipe, the parent's end), which it must close (_in_child)."""
-    conn, child = multiprocessing.Pipe()
-    process = multiprocessing.get_context("fork").Process(target=target, args=(*args, child, conn), name=name,
-                                                          daemon=True)
-    with warnings.catch_warnings():     # Python 3.12+: the steps' BLAS/OpenMP threads do
-        warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
-        process.start()                 # not run in the child, which only writes files
-    child.close()
-    return conn, process
-
-
-def _in_child(parent_end):
-    """A forked worker's start: the parent's signals are not its own (it ends when the parent
-    closes or dies), and the parent's end of the pipe closed, so that its death is an EOF."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    parent_end.close()
-
-
-def _stop(conn, process, wait=True):
-    """Close the pipe to a forked worker and end it: once it reads the end of its input
-    (wait, up to WRITER_GRACE_S), or at once."""
-    if conn is not None:
-        conn.close()
-    if wait:
-        process.join(WRITER_GRACE_S)
-    if process.is_alive():              # (not waited for, or stuck: no job takes that long)
-        process.kill()
-    process.join()
 
 
 def _frame_writer(series, conn, parent_end):
     """The writer process: frames from conn until None, one answer a frame, in order ("done",
     or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
     so it has the series as the parent had it."""
-    _in_child(parent_end)
+    in_child(parent_end)
     try:    # meshio's import (0.1 s) while the parent's first steps run (a failure: at the first frame)
         import meshio  # noqa: F401
     except Exception:                       # noqa: BLE001
@@ -147,19 +104,10 @@ def _frame_writer(series, conn, parent_end):
                 conn.send(("done",))
             except Exception as err:        # noqa: BLE001 (the parent raises it)
                 failed = True
-                conn.send(("error", _portable(err)))
+                conn.send(("error", portable(err)))
         conn.send(("closed",))
     except (EOFError, OSError):             # the parent is gone (maybe in the middle of a message)
         pass
-
-
-def _portable(err):
-    """err, or what it said if it cannot make the way through a pipe and back."""
-    try:
-        pickle.loads(pickle.dumps(err))
-        return err
-    except Exception:                       # noqa: BLE001
-        return RuntimeError(f"{type(err).__name__}: {err}")
 
 
 class VTKSeries:
@@ -169,7 +117,7 @@ class VTKSeries:
     A frame costs as much as a few steps of a small model, so frames are written by a
     forked process of their own, beside the steps: a thread (as before) held the GIL that
     the steps need between their iterations, and cost the loaded plate's run a third of its
-    time. Models of more than PROCESS_MAX_UNKNOWNS unknowns (whose steps dwarf a frame, and
+    time. Models of more than ancf.workers.PROCESS_MAX_UNKNOWNS unknowns (whose steps dwarf a frame, and
     whose memory a fork would copy page by page as the steps rewrite it), daemonic
     processes and systems without fork write them in line. `flush` waits for them. An error
     of the writer is raised by the next write or flush (and by close, if nothing raised it
@@ -188,7 +136,7 @@ class VTKSeries:
         self._error, self._reported = None, False
         self._process = self._conn = None
         self._pending = collections.deque()     # frames handed to the process, not yet answered
-        self._in_line = model.n + model.m > PROCESS_MAX_UNKNOWNS or not _can_fork()
+        self._in_line = model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not can_fork()
         if not self._in_line:
             # Started at once: begun at the first frame, its import held up the loaded plate's
             # steps for 0.08 s, once FRAMES_AHEAD frames were waiting for it.
@@ -230,11 +178,11 @@ class VTKSeries:
         self._pending.append((t, names))
 
     def _start(self):
-        self._conn, self._process = _fork(_frame_writer, "ancf-vtk", self)
+        self._conn, self._process = fork(_frame_writer, "ancf-vtk", self)
 
     def _end(self, kill=False):
         """The writer process ended: at once (kill), or once it reads the end of its input."""
-        _stop(self._conn, self._process, wait=not kill)
+        stop(self._conn, self._process, wait=not kill)
         self._conn = None
 
     def _abandon(self):
@@ -480,7 +428,7 @@ class Recorder:
         points = self.points[:shown]
         jobs = [(displacement_figure, (self.out, title, points, t, pos - self.ref[None, :shown])),
                 (trajectory_figure, (self.out, title, points, pos))]
-        (path, _) = figures.draw(jobs) if figures is not None else _in_line(jobs)
+        (path, _) = figures.draw(jobs) if figures is not None else in_line(jobs)
         return path
 
 
@@ -513,121 +461,3 @@ def trajectory_figure(out, title, points, pos):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-
-
-def _answer(function, args):
-    """("done", result) or ("error", err) of function(*args), with the warnings it raised."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            answer = ("done", function(*args))
-        except Exception as err:            # noqa: BLE001 (the parent raises it)
-            answer = ("error", _portable(err))
-    return (*answer, [_portable_warning(w) for w in caught])
-
-
-def _forked_answer(function, args):
-    """(pid, pipe) of a fork of this process that writes _answer(function, args) to the pipe."""
-    r, w = os.pipe()
-    pid = os.fork()
-    if pid == 0:                            # (os._exit: none of the parent's exit handlers)
-        os.close(r)
-        code = 1
-        try:
-            with os.fdopen(w, "wb") as fh:
-                fh.write(pickle.dumps(_answer(function, args)))
-            code = 0
-        finally:
-            os._exit(code)
-    os.close(w)
-    return pid, r
-
-
-def _in_line(jobs):
-    return [function(*args) for function, args in jobs]
-
-
-def _figure_worker(conn, parent_end):
-    """The figure process: Matplotlib's import, then one list of jobs from conn [(function,
-    args)], drawn side by side (the first here, each other in a fork of this process), and
-    their answers sent back, each with the warnings it raised (the parent raises them again,
-    so that they are counted as in line)."""
-    _in_child(parent_end)
-    try:
-        os.nice(19)     # the import takes what the steps and the VTK writer leave of the cores
-    except OSError:
-        pass
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401
-    except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
-        pass
-    try:
-        jobs = conn.recv()
-        if jobs is None:
-            return
-        forks = [_forked_answer(function, args) for function, args in jobs[1:]]
-        answers = [_answer(*jobs[0])]
-        for pid, pipe in forks:
-            with os.fdopen(pipe, "rb") as fh:
-                data = fh.read()
-            os.waitpid(pid, 0)
-            answers.append(pickle.loads(data) if data else
-                           ("error", RuntimeError("a figure's process ended without drawing it"), []))
-        conn.send(answers)
-    except (EOFError, OSError):             # the parent is gone (or fork failed: the parent draws in line)
-        pass
-
-
-def _portable_warning(w):
-    """(category, message, filename, lineno) of a caught warning, the category a UserWarning
-    if it cannot make the way through a pipe."""
-    category = w.category
-    try:
-        pickle.loads(pickle.dumps(category))
-    except Exception:                       # noqa: BLE001
-        category = UserWarning
-    return category, str(w.message), w.filename, w.lineno
-
-
-class FigureProcess:
-    """A forked process that imports Matplotlib while a run's steps go on and then draws its
-    figures side by side: the import is 1.0 s of the loaded plate's 5 s command, its two
-    figures 0.6 and 0.7 s. `draw(jobs)` runs each function(*args) of [(function, args)] there,
-    once, and returns their results, or raises the first one's exception. Without fork (Dask
-    workers, not POSIX), for models of more than PROCESS_MAX_UNKNOWNS unknowns (see
-    VTKSeries), or with the process gone, the figures are drawn in line."""
-
-    def __init__(self, model):
-        self._conn = self._process = None
-        if model.n + model.m <= PROCESS_MAX_UNKNOWNS and _can_fork():
-            self._conn, self._process = _fork(_figure_worker, "ancf-figures")
-
-    def draw(self, jobs):
-        answers = None
-        if self._conn is not None:
-            try:
-                self._conn.send(list(jobs))
-                answers = self._conn.recv()
-            except (EOFError, OSError):     # gone (killed, out of memory): in line
-                answers = None
-            except BaseException:           # (Ctrl-C while it draws: ended at once)
-                self.close()
-                raise
-            self.close(wait=True)
-        if answers is None:
-            return _in_line(jobs)
-        for _, _, caught in answers:
-            for category, message, filename, lineno in caught:
-                warnings.warn_explicit(message, category, filename, lineno)
-        for kind, value, _ in answers:
-            if kind == "error":
-                raise value
-        return [value for _, value, _ in answers]
-
-    def close(self, wait=False):
-        """End the process: at once, or (wait) once it has sent its answer and ends."""
-        if self._process is not None:
-            _stop(self._conn, self._process, wait)
-        self._conn = self._process = None

@@ -272,9 +272,9 @@ def check_folder(out):
         raise ResumeError(f"--resume {out}: no such folder")
 
 
-def resume(out, case=None, mesh=None, progress=True):
+def resume(out, case=None, mesh=None, progress=True, figures=None):
     """Go on with the run in DIR to its t_end. case (a path or bundled name) and mesh, when
-    given, must give the case DIR was run with."""
+    given, must give the case DIR was run with. figures: as ancf.commands.simulate's."""
     from ancf.commands import run
     from ancf.guard import Interrupted
     from ancf.solvers import SimulationError
@@ -298,7 +298,7 @@ def resume(out, case=None, mesh=None, progress=True):
                           "with its own case; to change it, start a new run")
     previous = _previous_status(out)
     try:
-        return run(given, out, progress, start=start)
+        return run(given, out, progress, start=start, figures=figures)
     except Interrupted:
         raise
     except SimulationError as err:

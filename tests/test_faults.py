@@ -15,6 +15,7 @@ import pytest
 import tomllib
 
 import ancf.output
+import ancf.workers
 from ancf.case import load_case, parse_case
 from ancf.cli import main
 from ancf.commands import run
@@ -232,7 +233,7 @@ def test_the_figures_are_drawn_by_processes_of_their_own_as_in_line(tmp_path, mo
     # in line, the same to the byte.
     note_where(monkeypatch)
     run(parse_case(tomllib.loads(SHORT)), tmp_path / "p", progress=False)
-    monkeypatch.setattr(ancf.output, "_can_fork", lambda: False)
+    monkeypatch.setattr(ancf.workers, "can_fork", lambda: False)
     run(parse_case(tomllib.loads(SHORT)), tmp_path / "l", progress=False)
     a, b = drawn_by(tmp_path / "p")
     assert os.getpid() not in (a, b) and a != b
@@ -253,15 +254,57 @@ def test_a_figure_that_cannot_be_written_is_reported_from_the_figure_process(tmp
 
 
 def test_the_figures_are_drawn_in_line_when_their_process_is_gone(tmp_path, monkeypatch):
-    real_init = ancf.output.FigureProcess.__init__
+    real_init = ancf.workers.FigureProcess.__init__
 
-    def killed(self, model):
+    def killed(self, model=None):
         real_init(self, model)
         os.kill(self._process.pid, signal.SIGKILL)
         self._process.join()
-    monkeypatch.setattr(ancf.output.FigureProcess, "__init__", killed)
+    monkeypatch.setattr(ancf.workers.FigureProcess, "__init__", killed)
     note_where(monkeypatch)
     s = run(parse_case(tomllib.loads(SHORT)), tmp_path / "o", progress=False)
     assert s["status"] == "ok" and "plot_error" not in s
     assert drawn_by(tmp_path / "o") == [os.getpid()] * 2
     assert (tmp_path / "o" / "displacements.png").stat().st_size > 10_000
+
+
+def figure_processes():
+    return [p for p in ancf.workers.multiprocessing.active_children() if p.name == "ancf-figures"]
+
+
+def test_ancf_run_forks_its_figure_process_first_and_draws_through_it(tmp_path, monkeypatch):
+    # The command line forks the figure process before it reads the case (so before NumPy,
+    # SciPy and the model), and the run draws through that one: no second process is made.
+    real_init, made = ancf.workers.FigureProcess.__init__, []
+
+    def noted(self, model=None):
+        made.append(model)
+        real_init(self, model)
+    monkeypatch.setattr(ancf.workers.FigureProcess, "__init__", noted)
+    note_where(monkeypatch)
+    assert main(["run", str(case_file(tmp_path, "short.toml", SHORT)), "--out", str(tmp_path / "o"),
+                 "--quiet"]) == 0
+    assert made == [None]
+    a, b = drawn_by(tmp_path / "o")
+    assert os.getpid() not in (a, b) and a != b
+    assert figure_processes() == []
+
+
+def test_a_run_without_figures_ends_the_figure_process_at_once(tmp_path, monkeypatch):
+    # [output] plot = false: the process forked by the command line is ended when the run
+    # starts (not left importing Matplotlib beside the steps), and nothing is drawn.
+    ended = []
+    real_close = ancf.workers.FigureProcess.close
+
+    def close(self, wait=False):
+        if self._process is not None:
+            ended.append((tmp_path / "o" / "points.csv").exists())
+        real_close(self, wait)
+    monkeypatch.setattr(ancf.workers.FigureProcess, "close", close)
+    text = SHORT.replace("[output]", "[output]\nplot = false")
+    assert "plot = false" in text
+    assert main(["run", str(case_file(tmp_path, "quiet.toml", text)), "--out", str(tmp_path / "o"),
+                 "--quiet"]) == 0
+    assert ended == [False]         # (before the first row)
+    assert not (tmp_path / "o" / "displacements.png").exists()
+    assert figure_processes() == []

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import ancf.output
+import ancf.workers
 from ancf.animate import AnimateError, animate, read_series
 from ancf.case import CaseError, load_case, parse_case
 from ancf.cli import main
@@ -352,7 +353,7 @@ def test_a_frame_that_cannot_be_written_is_reported_and_left_out_of_the_collecti
             raise OSError(28, "No space left on device")
         return real(self, path, *args, **kw)
     monkeypatch.setattr(meshio.Mesh, "write", write)
-    monkeypatch.setattr(ancf.output, "PROCESS_MAX_UNKNOWNS", 0 if in_line else 10**9)
+    monkeypatch.setattr(ancf.workers, "PROCESS_MAX_UNKNOWNS", 0 if in_line else 10**9)
     series = VTKSeries(tmp_path, model)
     with pytest.raises(OSError, match="No space left"):
         for k in range(3):

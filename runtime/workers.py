@@ -1,0 +1,187 @@
+"""Forked worker processes beside a run's steps: the figure process, and the fork, start and
+stop that the VTK writer (ancf.output.VTKSeries) shares with it.
+
+Standard library only, so that the command line can fork the figure process before it
+imports NumPy, SciPy and the model: Matplotlib's import then runs on the second core while
+the first one imports and builds the run (ancf.cli).
+"""
+import multiprocessing
+import os
+import pickle
+import signal
+import warnings
+
+# Larger models write their frames in line (ancf.output.VTKSeries), and a figure process
+# is not forked from them: a fork would copy their memory page by page as the steps rewrite it.
+PROCESS_MAX_UNKNOWNS = 50_000
+WRITER_GRACE_S = 60.0  # s a writer process that has its last frame may take to end
+
+
+def can_fork():
+    # A daemonic process (a Dask worker) may not have children; fork is POSIX only.
+    return "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon
+
+
+def fork(target, name, *args):
+    """(the parent's end of a pipe, the process): a forked daemonic process running
+    target(*args, its end of the pipe, the parent's end), which it must close (in_child)."""
+    conn, child = multiprocessing.Pipe()
+    process = multiprocessing.get_context("fork").Process(target=target, args=(*args, child, conn), name=name,
+                                                          daemon=True)
+    with warnings.catch_warnings():     # Python 3.12+: the steps' BLAS/OpenMP threads do
+        warnings.filterwarnings("ignore", r"This process .* is multi-threaded", DeprecationWarning)
+        process.start()                 # not run in the child, which only writes files
+    child.close()
+    return conn, process
+
+
+def in_child(parent_end):
+    """A forked worker's start: the parent's signals are not its own (it ends when the parent
+    closes or dies), and the parent's end of the pipe closed, so that its death is an EOF."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    parent_end.close()
+
+
+def stop(conn, process, wait=True):
+    """Close the pipe to a forked worker and end it: once it reads the end of its input
+    (wait, up to WRITER_GRACE_S), or at once."""
+    if conn is not None:
+        conn.close()
+    if wait:
+        process.join(WRITER_GRACE_S)
+    if process.is_alive():              # (not waited for, or stuck: no job takes that long)
+        process.kill()
+    process.join()
+
+
+def portable(err):
+    """err, or what it said if it cannot make the way through a pipe and back."""
+    try:
+        pickle.loads(pickle.dumps(err))
+        return err
+    except Exception:                       # noqa: BLE001
+        return RuntimeError(f"{type(err).__name__}: {err}")
+
+
+def _answer(function, args):
+    """("done", result) or ("error", err) of function(*args), with the warnings it raised."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            answer = ("done", function(*args))
+        except Exception as err:            # noqa: BLE001 (the parent raises it)
+            answer = ("error", portable(err))
+    return (*answer, [_portable_warning(w) for w in caught])
+
+
+def _forked_answer(function, args):
+    """(pid, pipe) of a fork of this process that writes _answer(function, args) to the pipe."""
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:                            # (os._exit: none of the parent's exit handlers)
+        os.close(r)
+        code = 1
+        try:
+            with os.fdopen(w, "wb") as fh:
+                fh.write(pickle.dumps(_answer(function, args)))
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def in_line(jobs):
+    return [function(*args) for function, args in jobs]
+
+
+def _figure_worker(conn, parent_end):
+    """The figure process: Matplotlib's import, then one list of jobs from conn [(function,
+    args)], drawn side by side (the first here, each other in a fork of this process), and
+    their answers sent back, each with the warnings it raised (the parent raises them again,
+    so that they are counted as in line)."""
+    in_child(parent_end)
+    try:
+        os.nice(19)     # the import takes what the steps and the VTK writer leave of the cores
+    except OSError:
+        pass
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+
+        import ancf.output  # noqa: F401 (the jobs' functions: forked before the parent imported it)
+    except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
+        pass
+    try:
+        jobs = conn.recv()
+        if jobs is None:
+            return
+        forks = [_forked_answer(function, args) for function, args in jobs[1:]]
+        answers = [_answer(*jobs[0])]
+        for pid, pipe in forks:
+            with os.fdopen(pipe, "rb") as fh:
+                data = fh.read()
+            os.waitpid(pid, 0)
+            answers.append(pickle.loads(data) if data else
+                           ("error", RuntimeError("a figure's process ended without drawing it"), []))
+        conn.send(answers)
+    except (EOFError, OSError):             # the parent is gone (or fork failed: the parent draws in line)
+        pass
+
+
+def _portable_warning(w):
+    """(category, message, filename, lineno) of a caught warning, the category a UserWarning
+    if it cannot make the way through a pipe."""
+    category = w.category
+    try:
+        pickle.loads(pickle.dumps(category))
+    except Exception:                       # noqa: BLE001
+        category = UserWarning
+    return category, str(w.message), w.filename, w.lineno
+
+
+class FigureProcess:
+    """A forked process that imports Matplotlib while a run is prepared and its steps go on,
+    and then draws its figures side by side: the import is 1.0 s of the loaded plate's
+    command, its two figures 0.6 and 0.7 s. `draw(jobs)` runs each function(*args) of
+    [(function, args)] there, once, and returns their results, or raises the first one's
+    exception. Without fork (Dask workers, not POSIX), from a model of more than
+    PROCESS_MAX_UNKNOWNS unknowns, or with the process gone, the figures are drawn in line."""
+
+    def __init__(self, model=None):
+        """Forked at once: from this process as it is (`ancf run` does so before its imports, so
+        that the fork is small and Matplotlib's import has the idle core), or, given the
+        model it is for, unless that model is too large to fork from."""
+        self._conn = self._process = None
+        if (model is None or model.n + model.m <= PROCESS_MAX_UNKNOWNS) and can_fork():
+            self._conn, self._process = fork(_figure_worker, "ancf-figures")
+
+    def draw(self, jobs):
+        answers = None
+        if self._conn is not None:
+            try:
+                self._conn.send(list(jobs))
+                answers = self._conn.recv()
+            except (EOFError, OSError):     # gone (killed, out of memory): in line
+                answers = None
+            except BaseException:           # (Ctrl-C while it draws: ended at once)
+                self.close()
+                raise
+            self.close(wait=True)
+        if answers is None:
+            return in_line(jobs)
+        for _, _, caught in answers:
+            for category, message, filename, lineno in caught:
+                warnings.warn_explicit(message, category, filename, lineno)
+        for kind, value, _ in answers:
+            if kind == "error":
+                raise value
+        return [value for _, value, _ in answers]
+
+    def close(self, wait=False):
+        """End the process: at once, or (wait) once it has sent its answer and ends."""
+        if self._process is not None:
+            stop(self._conn, self._process, wait)
+        self._conn = self._process = None
