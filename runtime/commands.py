@@ -1,6 +1,7 @@
 """The work behind `ancf run | static | modes`, for the command line and for Python."""
 import contextlib
 import math
+import signal
 import time
 from pathlib import Path
 
@@ -228,11 +229,16 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         summary["error"] = error
     if interrupted:
         summary["signal"] = signal_name(stop.signum)
+    drawing_stopped = None
     if plot:
         try:
             rec.plot(title, figures)
         except OSError as err:
             summary["plot_error"] = f"the figures in {Path(out)} could not be written: {describe(err)}"
+        except KeyboardInterrupt as err:    # Ctrl-C or SIGTERM while drawing: the run's results stand
+            drawing_stopped = getattr(err, "signum", signal.SIGINT)
+            summary["plot_error"] = (f"the figures in {Path(out)} were not drawn: interrupted by "
+                                     f"{signal_name(drawing_stopped)}")
         finally:
             figures.close()
         info = rec.plot_info
@@ -248,6 +254,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         raise Interrupted(error, stop.signum)
     if error:
         raise SimulationError(error)
+    if drawing_stopped is not None:
+        raise Interrupted(f"interrupted by {signal_name(drawing_stopped)} while drawing the figures, after "
+                          f"the last step; the results are in {Path(out)}", drawing_stopped)
     return summary
 
 

@@ -308,3 +308,23 @@ def test_a_run_without_figures_ends_the_figure_process_at_once(tmp_path, monkeyp
     assert ended == [False]         # (before the first row)
     assert not (tmp_path / "o" / "displacements.png").exists()
     assert figure_processes() == []
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupt_while_the_figures_are_drawn_keeps_the_run(tmp_path, monkeypatch, signum):
+    # The steps are over when the figures are drawn: Ctrl-C (or SIGTERM) then leaves the run's
+    # own summary (status ok, with its results), says that the figures were not drawn, and
+    # exits as interrupted. (It used to leave "interrupted before any result was computed".)
+    def interrupted(self, jobs):
+        err = KeyboardInterrupt()
+        err.signum = signum
+        raise err
+    monkeypatch.setattr(ancf.workers.FigureProcess, "draw", interrupted)
+    out = tmp_path / "o"
+    assert main(["run", str(case_file(tmp_path, "short.toml", SHORT)), "--out", str(out), "--quiet"]) == 128 + signum
+    s = json.loads((out / "summary.json").read_text())
+    name = signal.Signals(signum).name
+    assert s["status"] == "ok" and s["plot_error"] == f"the figures in {out} were not drawn: interrupted by {name}"
+    assert s["t"] == pytest.approx(0.02) and len((out / "points.csv").read_text().splitlines()) == s["steps"] + 2
+    assert not (out / "displacements.png").exists()
+
