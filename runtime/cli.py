@@ -40,7 +40,7 @@ def mesh_option(text):
 
 def _simulation(command):
     def run(args):
-        # `run` forks its figure process first: Matplotlib's import (1 s) then has the idle
+        # `run` forks its figure process first: Matplotlib's import (1–2 s) then has the idle
         # core while this one imports the rest and builds the model; the fork is small.
         from ancf.workers import FigureProcess
         figures = FigureProcess() if command == "run" else None
@@ -90,7 +90,7 @@ def _simulation(command):
             say(err)
             return 2
         extra = ({"meshes": args.meshes, "scheduler": args.scheduler, "workers": args.workers}
-                 if command == "convergence" else {})
+                 if command == "convergence" else {"figures": figures} if command == "run" else {})
         base = ({"command": command, "case": case.source, "title": case.title} if case is not None
                 else {"command": command, "resumed": str(out)})
         code, message = 0, None
@@ -101,8 +101,6 @@ def _simulation(command):
                         from ancf.resume import resume as go_on
                         go_on(out, args.case, args.mesh, progress=not args.quiet, figures=figures)
                     else:
-                        if figures is not None:
-                            extra["figures"] = figures
                         COMMANDS[command](case, out, progress=not args.quiet, **extra)
             except (OutputError, CaseError, ResumeError) as err:       # nothing was computed
                 code, message = 2, str(err)

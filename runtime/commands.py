@@ -121,11 +121,12 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                        solver.step_tol, solver.max_iter, newton_share=share, newton_cap=cap)
     n_steps = max(1, math.ceil(solver.t_end / solver.dt - 1e-9))
     control = StepControl(solver.tol_time, solver.dt_max) if solver.tol_time else None
-    # Matplotlib is imported by a process of its own while the steps run (ended by the plot
-    # below, or at exit if something escapes before it: it is daemonic)
+    # Matplotlib is imported by a process of its own, forked here unless the caller did so
+    # first (ended by the plot below, or at exit if something escapes before it: it is daemonic)
     if not plot and figures is not None:
         figures.close()
-    figures = (figures or FigureProcess(model)) if plot else None
+    if plot and figures is None:
+        figures = FigureProcess(model)
     t0 = time.perf_counter()
     if start is None:
         resume.discard(out)

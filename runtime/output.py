@@ -16,7 +16,6 @@ import numpy as np
 
 from ancf import workers
 from ancf.fields import FieldSampler, Positions, body_frames, body_mesh, columns, velocity_of
-from ancf.workers import can_fork, fork, in_child, in_line, portable, stop
 
 
 def point_records(model, points, x):
@@ -88,7 +87,7 @@ def _frame_writer(series, conn, parent_end):
     """The writer process: frames from conn until None, one answer a frame, in order ("done",
     or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
     so it has the series as the parent had it."""
-    in_child(parent_end)
+    workers.in_child(parent_end)
     try:    # meshio's import (0.1 s) while the parent's first steps run (a failure: at the first frame)
         import meshio  # noqa: F401
     except Exception:                       # noqa: BLE001
@@ -104,7 +103,7 @@ def _frame_writer(series, conn, parent_end):
                 conn.send(("done",))
             except Exception as err:        # noqa: BLE001 (the parent raises it)
                 failed = True
-                conn.send(("error", portable(err)))
+                conn.send(("error", workers.portable(err)))
         conn.send(("closed",))
     except (EOFError, OSError):             # the parent is gone (maybe in the middle of a message)
         pass
@@ -117,9 +116,9 @@ class VTKSeries:
     A frame costs as much as a few steps of a small model, so frames are written by a
     forked process of their own, beside the steps: a thread (as before) held the GIL that
     the steps need between their iterations, and cost the loaded plate's run a third of its
-    time. Models of more than ancf.workers.PROCESS_MAX_UNKNOWNS unknowns (whose steps dwarf a frame, and
-    whose memory a fork would copy page by page as the steps rewrite it), daemonic
-    processes and systems without fork write them in line. `flush` waits for them. An error
+    time. Models of more than ancf.workers.PROCESS_MAX_UNKNOWNS unknowns (whose steps dwarf
+    a frame, and whose memory a fork would copy page by page as the steps rewrite it),
+    daemonic processes and systems without fork write them in line. `flush` waits for them. An error
     of the writer is raised by the next write or flush (and by close, if nothing raised it
     before); `failed` stays true, so that no checkpoint lists frames past it.
     """
@@ -136,7 +135,7 @@ class VTKSeries:
         self._error, self._reported = None, False
         self._process = self._conn = None
         self._pending = collections.deque()     # frames handed to the process, not yet answered
-        self._in_line = model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not can_fork()
+        self._in_line = model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not workers.can_fork()
         if not self._in_line:
             # Started at once: begun at the first frame, its import held up the loaded plate's
             # steps for 0.08 s, once FRAMES_AHEAD frames were waiting for it.
@@ -178,11 +177,11 @@ class VTKSeries:
         self._pending.append((t, names))
 
     def _start(self):
-        self._conn, self._process = fork(_frame_writer, "ancf-vtk", self)
+        self._conn, self._process = workers.fork(_frame_writer, "ancf-vtk", self)
 
     def _end(self, kill=False):
         """The writer process ended: at once (kill), or once it reads the end of its input."""
-        stop(self._conn, self._process, wait=not kill)
+        workers.stop(self._conn, self._process, wait=not kill)
         self._conn = None
 
     def _abandon(self):
@@ -428,7 +427,7 @@ class Recorder:
         points = self.points[:shown]
         jobs = [(displacement_figure, (self.out, title, points, t, pos - self.ref[None, :shown])),
                 (trajectory_figure, (self.out, title, points, pos))]
-        (path, _) = figures.draw(jobs) if figures is not None else in_line(jobs)
+        (path, _) = figures.draw(jobs) if figures is not None else workers.in_line(jobs)
         return path
 
 

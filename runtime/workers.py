@@ -93,6 +93,7 @@ def _forked_answer(function, args):
 
 
 def in_line(jobs):
+    """The results of each function(*args) of jobs [(function, args)], drawn in this process."""
     return [function(*args) for function, args in jobs]
 
 
@@ -144,10 +145,10 @@ def _portable_warning(w):
 
 class FigureProcess:
     """A forked process that imports Matplotlib while a run is prepared and its steps go on,
-    and then draws its figures side by side: the import is 1.0 s of the loaded plate's
-    command, its two figures 0.6 and 0.7 s. `draw(jobs)` runs each function(*args) of
-    [(function, args)] there, once, and returns their results, or raises the first one's
-    exception. Without fork (Dask workers, not POSIX), from a model of more than
+    and then draws its figures side by side: the import takes 1.3–1.9 s on this VM (with
+    ancf.output), each of the loaded plate's two figures 0.7–1.1 s. `draw(jobs)` runs each
+    function(*args) of [(function, args)] there, once, and returns their results, or raises
+    the first one's exception. Without fork (Dask workers, not POSIX), from a model of more than
     PROCESS_MAX_UNKNOWNS unknowns, or with the process gone, the figures are drawn in line."""
 
     def __init__(self, model=None):
