@@ -67,21 +67,19 @@ class PlateMesh:
         return {"p1=0": ids[0], "p1=a": ids[-1], "p2=0": ids[:, 0], "p2=b": ids[:, -1]}[edge]
 
     def locate_many(self, p1, p2):
-        """locate() of many points at once: (elements, local p1, local p2) arrays."""
+        """(elements, local p1, local p2) arrays of material points; points on edges belong
+        to the element below them, so the far edges are found."""
         p1, p2 = np.asarray(p1, dtype=float), np.asarray(p2, dtype=float)
         outside = ~((p1 >= -1e-12) & (p1 <= self.a * (1 + 1e-12))
                     & (p2 >= -1e-12) & (p2 <= self.b * (1 + 1e-12)))
         if outside.any():
-            self.locate(p1[outside][0], p2[outside][0])     # (its error names the first)
-        m1 = np.minimum((p1 / self.da).astype(int), self.n1 - 1)     # (truncated, as int() does)
+            q1, q2 = p1[outside][0], p2[outside][0]
+            raise ValueError(f"point ({q1}, {q2}) is outside the {self.a} × {self.b} plate")
+        m1 = np.minimum((p1 / self.da).astype(int), self.n1 - 1)     # (truncated toward zero)
         m2 = np.minimum((p2 / self.db).astype(int), self.n2 - 1)
         return m1 * self.n2 + m2, p1 - m1 * self.da, p2 - m2 * self.db
 
     def locate(self, p1, p2):
-        """(element, local p1, local p2) of a material point; points on edges belong to the
-        element below them, so the far edges are found."""
-        if not (-1e-12 <= p1 <= self.a * (1 + 1e-12) and -1e-12 <= p2 <= self.b * (1 + 1e-12)):
-            raise ValueError(f"point ({p1}, {p2}) is outside the {self.a} × {self.b} plate")
-        m1 = min(int(p1 / self.da), self.n1 - 1)
-        m2 = min(int(p2 / self.db), self.n2 - 1)
-        return m1 * self.n2 + m2, p1 - m1 * self.da, p2 - m2 * self.db
+        """(element, local p1, local p2) of one material point (locate_many)."""
+        e, l1, l2 = self.locate_many([p1], [p2])
+        return int(e[0]), float(l1[0]), float(l2[0])

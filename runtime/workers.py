@@ -55,13 +55,18 @@ def stop(conn, process, wait=True):
     process.join()
 
 
+def _travels(obj):
+    """Whether obj makes the way through a pipe and back (pickled and unpickled)."""
+    try:
+        pickle.loads(pickle.dumps(obj))
+        return True
+    except Exception:                       # noqa: BLE001
+        return False
+
+
 def portable(err):
     """err, or what it said if it cannot make the way through a pipe and back."""
-    try:
-        pickle.loads(pickle.dumps(err))
-        return err
-    except Exception:                       # noqa: BLE001
-        return RuntimeError(f"{type(err).__name__}: {err}")
+    return err if _travels(err) else RuntimeError(f"{type(err).__name__}: {err}")
 
 
 def _answer(function, args):
@@ -135,12 +140,7 @@ def _figure_worker(conn, parent_end):
 def _portable_warning(w):
     """(category, message, filename, lineno) of a caught warning, the category a UserWarning
     if it cannot make the way through a pipe."""
-    category = w.category
-    try:
-        pickle.loads(pickle.dumps(category))
-    except Exception:                       # noqa: BLE001
-        category = UserWarning
-    return category, str(w.message), w.filename, w.lineno
+    return w.category if _travels(w.category) else UserWarning, str(w.message), w.filename, w.lineno
 
 
 class FigureProcess:
