@@ -72,6 +72,11 @@ def component_plot(path, series, ylabel, title):
 
 
 COLLECTION_EVERY_S = 0.5    # wall time between rewrites of plate.pvd during a run
+# Frames are binary but not compressed: the fields are doubles, which zlib shrinks by only
+# a fifth (54 against 69 kB a loaded-plate frame, 8.0 against 10.2 MB at 64 × 32) at 4–10×
+# the writing time (2.0 against 0.5 ms; 242 against 24 ms), which made the writer process
+# the loaded plate's bottleneck on a fast machine.
+VTU_COMPRESSION = None
 
 
 def _collection_rows(t, names):
@@ -223,9 +228,10 @@ class VTKSeries:
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
         plate = meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data)
-        plate.write(self.dir / names[0])
+        plate.write(self.dir / names[0], compression=VTU_COMPRESSION)
         if len(names) > 1:
-            body_mesh(body_frames(self.model, q), 0.1 * self.model.length).write(self.dir / names[1])
+            body_mesh(body_frames(self.model, q), 0.1 * self.model.length).write(self.dir / names[1],
+                                                                                compression=VTU_COMPRESSION)
         self._rows += _collection_rows(t, names)
         self._done += 1
         # The collection is rewritten whole, so at most twice a second (and on close).
