@@ -70,12 +70,18 @@ def reference(tmp_path_factory):
     return outs
 
 
+# `ancf` in a subprocess that flushes its rows as they come, not every FLUSH_EVERY_S: a run
+# that takes less than that on a fast machine would otherwise show its rows, and fill a disk,
+# only at its end, and a test would find no run to stop part-way.
+ANCF_FLUSHING_ROWS = [sys.executable, "-c", "import sys, ancf.output, ancf.cli; ancf.output.FLUSH_EVERY_S = 0.0; "
+                      "sys.exit(ancf.cli.main(sys.argv[1:]))"]
+
+
 def stopped(tmp_path, text, signum, rows=50):
     """A run in a subprocess, sent `signum` once points.csv has `rows` rows."""
     path = write(tmp_path, "case.toml", text)
     out = tmp_path / "o"
-    proc = subprocess.Popen([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out),
-                             "--quiet"],
+    proc = subprocess.Popen([*ANCF_FLUSHING_ROWS, "run", str(path), "--out", str(out), "--quiet"],
                             stderr=subprocess.PIPE, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     deadline = time.monotonic() + 60
     while not ((out / "points.csv").is_file() and len((out / "points.csv").read_text().splitlines()) > rows):
@@ -117,18 +123,19 @@ def test_sigkill_loses_only_what_came_after_the_checkpoint(tmp_path, reference, 
 
 
 def test_a_full_disk_then_resume(tmp_path, reference, capsys):
-    """Every file of the first run stops at 20 kB (RLIMIT_FSIZE): it fails part-way, points.csv
-    ending in half a row past the last checkpoint; resumed without the limit it ends as the
+    """Every file of the first run stops at 30 kB (RLIMIT_FSIZE; a VTK frame is 27 kB, so
+    points.csv reaches it first): it fails part-way, points.csv ending in half a row past the
+    last checkpoint; resumed without the limit it ends as the
     uninterrupted run."""
     path, out = write(tmp_path, "full.toml", FULL), tmp_path / "o"
-    done = subprocess.run([sys.executable, "-m", "ancf.cli", "run", str(path), "--out", str(out), "--quiet"],
-                          preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000)),
+    done = subprocess.run([*ANCF_FLUSHING_ROWS, "run", str(path), "--out", str(out), "--quiet"],
+                          preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (30_040, 30_040)),
                           capture_output=True, text=True, timeout=120,
                           env=dict(os.environ, OMP_NUM_THREADS="1"))
     assert done.returncode == 1 and done.stderr.strip().endswith("File too large"), done.stderr
     assert summary(out)["status"] == "failed" and 0 < summary(out)["t"] < 1.0
-    lines = (out / "points.csv").read_text().splitlines()
-    assert len(lines[-1].split(",")) < 7 and len(lines) - 1 > load(out).rows
+    text = (out / "points.csv").read_bytes()     # (a torn last row: at least its "\r\n" cut)
+    assert not text.endswith(b"\r\n") and len(text.splitlines()) - 1 > load(out).rows
     assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
     for name in OUTPUTS:
         assert (out / name).read_text() == (reference["full"] / name).read_text(), name
