@@ -228,10 +228,10 @@ class VTKSeries:
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
         plate = meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data)
-        plate.write(self.dir / names[0], compression=VTU_COMPRESSION)
-        if len(names) > 1:
-            body_mesh(body_frames(self.model, q), 0.1 * self.model.length).write(self.dir / names[1],
-                                                                                compression=VTU_COMPRESSION)
+        meshes = [plate] if len(names) == 1 else [plate, body_mesh(body_frames(self.model, q),
+                                                                   0.1 * self.model.length)]
+        for mesh, name in zip(meshes, names):
+            mesh.write(self.dir / name, compression=VTU_COMPRESSION)
         self._rows += _collection_rows(t, names)
         self._done += 1
         # The collection is rewritten whole, so at most twice a second (and on close).

@@ -123,9 +123,9 @@ def test_sigkill_loses_only_what_came_after_the_checkpoint(tmp_path, reference, 
 
 
 def test_a_full_disk_then_resume(tmp_path, reference, capsys):
-    """Every file of the first run stops at 30 kB (RLIMIT_FSIZE; a VTK frame is 27 kB, so
-    points.csv reaches it first): it fails part-way, points.csv ending in half a row past the
-    last checkpoint; resumed without the limit it ends as the
+    """Every file of the first run stops at 30,040 bytes (RLIMIT_FSIZE; a VTK frame is 27 kB,
+    so points.csv reaches it first, in the middle of a row): it fails part-way, points.csv
+    ending in half a row past the last checkpoint; resumed without the limit it ends as the
     uninterrupted run."""
     path, out = write(tmp_path, "full.toml", FULL), tmp_path / "o"
     done = subprocess.run([*ANCF_FLUSHING_ROWS, "run", str(path), "--out", str(out), "--quiet"],
