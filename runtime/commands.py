@@ -105,6 +105,38 @@ def _modes(case, out, progress):
     return summary
 
 
+class Batches:
+    """Fixed steps in compiled batches (ancf.dynamic.Integrator.steps) with their rows, each
+    batch ending at a VTK frame's step and lasting about BATCH_S of wall time, so that a
+    signal or the progress bar waits no longer than that."""
+
+    BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 4
+
+    def __init__(self, integ, rec, every, vtk_every):
+        self.integ, self.rec, self.every, self.vtk_every = integ, rec, every, vtk_every
+        self.points = rec.point_map()
+        self.rows = np.empty((self.BATCH_MAX, rec.row_width))
+
+    def run(self, state, n, end):
+        """Steps n + 1 … up to `end` at most from state (step n): (the last converged state, steps
+        done, the SimulationError of the step that failed or None, whether the last step done
+        had its row written)."""
+        tm, dt, vtk = self.integ.timing, self.integ.dt, self.vtk_every
+        count = min(self.BATCH_MAX, end - n, max(1, int(self.BATCH_S * tm.steps / tm.total)) if tm.total > 0
+                    else self.FIRST)
+        if vtk:
+            count = min(count, vtk - n % vtk)
+        frame = bool(vtk) and (n + count) % vtk == 0
+        state, done, written, failed = self.integ.steps(state, dt, count, n + 1, self.every, frame, self.rows,
+                                                        self.points)
+        self.rec.record_rows(self.rows[:written])
+        n += done
+        at_frame = frame and done == count
+        if at_frame:
+            self.rec.frame(state.t, state.u, state.v)
+        return state, done, failed, done > 0 and (n % self.every == 0 or at_frame)
+
+
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
              progress=True, title="", summary=None, fields=(), case=None, start=None, figures=None):
     """Integrate from rest at the reference state to solver.t_end; returns the summary.
@@ -165,16 +197,36 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
         if start is not None:
             checkpoint(force=True)
+        batched = integ.batches and not control and not fields      # (fields are sampled row by row)
+        batch = Batches(integ, rec, every, vtk_every) if batched else None
         with single_thread_blas(), step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:
+                failed = None
+                if batch and n + 1 < n_steps:   # steps before the last, in compiled batches
+                    state, done, failed, scheduled = batch.run(state, n, n_steps - 1)
+                    n += done
+                    if done:
+                        at = (state, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (
+                            state, n) + at[2:]
+                        if scheduled:
+                            checkpoint()
+                        if bar:
+                            bar.update(done)
+                        if stop.signum:     # the files end at this step, as below
+                            if not scheduled:
+                                rec.record(state.t, state.u, integ.energies(state), n, state.v)
+                            break
+                    if failed is None:
+                        continue
                 n += 1
                 if control:         # error-controlled steps: the controller picks the next h
                     new, h = control.step(integ, state, min(h, solver.t_end - state.t))
                     last = new.t >= solver.t_end * (1 - 1e-12)
                 else:
                     last = n == n_steps
-                    new = integ.advance(state, min(solver.dt, solver.t_end - state.t) if last else solver.dt)
+                    new = integ.advance(state, min(solver.dt, solver.t_end - state.t) if last else solver.dt,
+                                        failed=failed)
                 scheduled = n % every == 0 or last or (vtk_every and n % vtk_every == 0)
                 if scheduled or stop.signum:
                     rec.record(new.t, new.u, integ.energies(new), n, new.v)

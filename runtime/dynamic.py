@@ -207,29 +207,73 @@ class Integrator:
 
     def _compiled_step(self, s, h):
         st, t0 = self._stepper, time.perf_counter()
-        before = (st.t_assembly, st.t_factor, st.t_solve, st.factorizations)
+        before = self._counters()
         n, m = len(s.u), len(s.lam)
         block = np.empty(4 * n + m)         # (one allocation: five cost a tenth of a small plate's step)
         new = [block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:4 * n], block[4 * n:]]
         outcome, it = st.step(s.u, s.v, s.acc, s.a, s.lam, *new, h, self.am, self.af, self.gamma, self.beta,
                               self.newton == "full", self.tol, self.max_iter, self._length, s.scale, MAX_RATE,
                               self.newton_share, self.newton_cap)
-        tm = self.timing
+        self._add_timing(before)
+        if outcome == CONVERGED:
+            u, v, acc, a, lam = new
+            return self._accept(s, h, u, v, acc, a, lam, it, t0, st.power, st.scale)
+        self.timing.total += time.perf_counter() - t0
+        raise self._outcome_error(outcome, it, s, h)
+
+    def _counters(self):
+        st = self._stepper
+        return st.t_assembly, st.t_factor, st.t_solve, st.factorizations
+
+    def _add_timing(self, before):
+        st, tm = self._stepper, self.timing
         tm.assembly += st.t_assembly - before[0]
         tm.factorization += st.t_factor - before[1]
         tm.solve += st.t_solve - before[2]
         tm.factorizations += st.factorizations - before[3]
-        if outcome == CONVERGED:
-            u, v, acc, a, lam = new
-            return self._accept(s, h, u, v, acc, a, lam, it, t0, st.power, st.scale)
-        tm.total += time.perf_counter() - t0
+
+    def _outcome_error(self, outcome, it, s, h):
+        """The SimulationError of a compiled step from s that ended with `outcome`."""
+        st = self._stepper
         if outcome == SINGULAR:
-            raise _failure("singular", s, h, f"{st.storage} factorisation failed")
+            return _failure("singular", s, h, f"{st.storage} factorisation failed")
         if outcome == NOT_FINITE:
-            raise _failure("not finite", s, h, it)
-        raise _failure("not converged", s, h,
-                       (st.res_norm, self.max_iter, self.tol * max(s.scale, st.external),
-                                               st.cons))
+            return _failure("not finite", s, h, it)
+        return _failure("not converged", s, h,
+                        (st.res_norm, self.max_iter, self.tol * max(s.scale, st.external), st.cons))
+
+    @property
+    def batches(self):
+        """Whether steps() can run several steps in compiled code (the compiled step)."""
+        return self._stepper is not None
+
+    def steps(self, s, h, count, first, every, last_row, rows, points):
+        """Up to `count` steps of h from s in compiled code (ancf.stepper.Stepper.steps), with the
+        output rows of steps first, first + 1, … that are multiples of `every` (and of the last,
+        with last_row) in `rows`; points: the output points' map (ancf.output.Recorder.point_map).
+
+        Returns (the last converged state, steps done, rows written, the SimulationError of the
+        step that failed or None): advance(state, h, failed=error) halves that step.
+        """
+        st, t0 = self._stepper, time.perf_counter()
+        before = self._counters()
+        n, m = len(s.u), len(s.lam)
+        work = np.empty((2, 4 * n + m))
+        work[0] = np.concatenate((s.u, s.v, s.acc, s.a, s.lam))
+        done, outcome, cur, written, t, dissipated, power, scale, iterations, it = st.steps(
+            work, count, s.t, h, first, every, last_row, rows, s.dissipated, s.damping_power, s.scale,
+            self.am, self.af, self.gamma, self.beta, self.newton == "full", self.tol, self.max_iter,
+            self._length, MAX_RATE, self.newton_share, self.newton_cap, *points)
+        self._add_timing(before)
+        tm = self.timing
+        tm.iterations += iterations
+        tm.steps += done
+        tm.total += time.perf_counter() - t0
+        x = work[cur]
+        new = s if not done else State(t, x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:],
+                                       dissipated, power, scale)
+        failed = None if outcome == CONVERGED else self._outcome_error(outcome, it, new, h)
+        return new, done, written, failed
 
     def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power, scale):
         if power is None:
@@ -240,13 +284,16 @@ class Integrator:
         return State(s.t + h, u, v, acc, a, lam, s.dissipated + 0.5 * h * (s.damping_power + power), power,
                      scale)
 
-    def advance(self, s, h, depth=0):
-        """A step of h, halved (up to three times) where Newton fails.
+    def advance(self, s, h, depth=0, failed=None):
+        """A step of h, halved (up to three times) where Newton fails (failed: the SimulationError
+        of a try of this step already made, ancf.dynamic.Integrator.steps).
 
         Run loops of steps inside `ancf.solvers.single_thread_blas()` (as `ancf.simulate`
         does): a multi-threaded BLAS waiting beside the kernels' OpenMP threads slows both.
         """
         try:
+            if failed is not None:
+                raise failed
             return self.step(s, h)
         except SimulationError as err:
             if depth >= 3:

@@ -325,6 +325,13 @@ class _Rows:
             raise ValueError(f"{self.fh.name}: a row of {len(values)} values, its header has {self.n}")
         self.fh.write(self.format % (t, *values))
 
+    def write_block(self, t, values):
+        """Rows t[i], values[i] (one %-format for them all)."""
+        block = np.column_stack((t, values))
+        if block.shape[1] != self.n + 1:
+            raise ValueError(f"{self.fh.name}: rows of {block.shape[1] - 1} values, its header has {self.n}")
+        self.fh.write((self.format * len(block)) % tuple(block.ravel().tolist()))
+
 
 class Recorder:
     """Time series of the output points and the energies, written row by row."""
@@ -398,6 +405,43 @@ class Recorder:
             self.flush()
         if self.vtk and step % self.vtk_every == 0:
             self.vtk.write(t, x, v, u)
+
+    @property
+    def row_width(self):
+        """Numbers in a row of the compiled steps (record_rows)."""
+        return 1 + 3 * len(self.points) + len(ENERGIES) + (3 * len(self.model.bodies) if self._bodies else 0)
+
+    def point_map(self):
+        """(cols, block, offset): the output points' positions as block · q[cols] + offset for the
+        system coordinates q (whose first ones are the plate's unknowns), for the compiled steps."""
+        plate = self.model.plate
+        fixed = plate.x0.copy()
+        fixed[plate.free] = 0.0
+        P = self.P[:, plate.free].tocsr()
+        cols = np.unique(P.indices).astype(np.int_)
+        return cols, np.ascontiguousarray(P[:, cols].toarray()), self.P @ fixed
+
+    def record_rows(self, rows):
+        """Rows of the compiled steps (ancf.stepper.Stepper.steps: t, the points' positions, the
+        energies in ENERGIES' order, the bodies' centres of mass), as record writes them."""
+        if not len(rows):
+            return
+        p3 = 3 * len(self.points)
+        t, pos = rows[:, 0], rows[:, 1:1 + p3].copy()
+        if self.fields:
+            raise ValueError("record_rows: fields are sampled by record, one row at a time")
+        self.times.extend(t.tolist())
+        self.positions.extend(pos.reshape(len(rows), -1, 3))
+        self._points.write_block(t, pos)
+        self._energies.write_block(t, rows[:, 1 + p3:1 + p3 + len(ENERGIES)])
+        if self._bodies:
+            self._body_rows.write_block(t, rows[:, 1 + p3 + len(ENERGIES):])
+        if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
+            self.flush()
+
+    def frame(self, t, u, v=None):
+        """A VTK frame of the state (u, v) at t (record writes one every vtk_every steps)."""
+        self.vtk.write(t, self.model.full(u), v, u)
 
     def flush(self):
         """Every row recorded so far onto the disk (the OS's, not synced)."""

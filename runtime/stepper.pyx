@@ -848,13 +848,19 @@ cdef class Stepper:
         """(kinetic, strain, external) energy at (u, v): the plate's ½ vᵀMv, Σ ∫∫ W and −Fᵀ(u − u0),
         and each body's ½ m|ṙ|² + ½ ω'ᵀJω' and −m gᵀ(r − r0). A row of output is written every
         step, and these sums in Python cost as much as a residual."""
+        cdef double out[3]
+        if u.shape[0] != self.N or v.shape[0] != self.N:
+            raise ValueError(f"energies: expected {self.N} coordinates, got {u.shape[0]} and {v.shape[0]}")
+        self._energies(&u[0], &v[0], out)
+        return out[0], out[1], out[2]
+
+    cdef void _energies(self, const double* u, const double* v, double* out) noexcept nogil:
+        """(kinetic, strain, external) energy at (u, v) into out (see energies)."""
         cdef Py_ssize_t e, i, k, s
         cdef double kinetic = 0.0, strain = 0.0, external = 0.0, U, T
         cdef double Mv[48]
         cdef double A[9]
-        if u.shape[0] != self.N or v.shape[0] != self.N:
-            raise ValueError(f"energies: expected {self.N} coordinates, got {u.shape[0]} and {v.shape[0]}")
-        self._gather(&u[0], &v[0], &v[0])
+        self._gather(u, v, v)
         for e in range(self.ne):
             self.element(&self.E[e, 0], &self.ta[0, 0, 0], &self.wa[0], self.n1g, &self.tb[0, 0, 0], &self.wb[0],
                          self.n2g, &self.params[0], 0, &U, NULL, NULL)
@@ -871,7 +877,7 @@ cdef class Stepper:
             for i in range(3):
                 kinetic += 0.5 * self.bmass[k] * v[s + i] * v[s + i]
                 external -= self.bmass[k] * self.g[i] * (u[s + i] - self.bposition[k, i])
-        return kinetic, strain, external
+        out[0], out[1], out[2] = kinetic, strain, external
 
     def damping_power(self, double[::1] u, double[::1] v):
         """Q_dᵀ v of the plate at (u, v)."""
@@ -1378,6 +1384,78 @@ cdef class Stepper:
             self.have_factor = False
             raise err
         return status, self.last_iterations
+
+    def steps(self, double[:, ::1] work, int count, double t, double h, long first, long every,
+              bint last_row, double[:, ::1] rows, double dissipated, double power, double scale,
+              double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
+              double length, double max_rate, double share, double cap,
+              const long[::1] pcols, const double[:, ::1] pblock, const double[::1] poffset):
+        """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
+        one after the other), the new states in work's two rows in turn, without Python between
+        them: the small models' steps cost less than the Python around each.
+
+        A step whose number (first, first + 1, …) is a multiple of `every`, and the last one with
+        `last_row`, adds a row to `rows`: t, the output points' positions (pblock · u[pcols] +
+        poffset), the energies (kinetic, strain, external, dissipated, total) and the bodies'
+        centres of mass, as ancf.output.Recorder writes them. The dissipated energy, the damping
+        power and the force scale are carried from step to step as ancf.dynamic does.
+
+        Stops at the first step that does not converge. Returns (steps done, outcome of the last
+        step tried, the row of work with the last converged state, rows written, its t, dissipated,
+        power, scale, the converged steps' iterations, the last step's)."""
+        cdef Py_ssize_t N = self.N, m = self.m, np_ = pblock.shape[0], nc = pcols.shape[0]
+        cdef Py_ssize_t i, j, b, c, r = 0, width = 1 + np_ + 5 + 3 * self.nbodies
+        cdef int k, status = S_CONVERGED, cur = 0, done = 0
+        cdef long iterations = 0
+        cdef double power_new, acc_sum, en[3]
+        cdef double* row
+        cdef const double* q
+        cdef bint tracing = self.trace is not None
+        if work.shape[0] != 2 or work.shape[1] != 4 * N + m:
+            raise ValueError(f"steps: work must be (2, {4 * N + m}), got ({work.shape[0]}, {work.shape[1]})")
+        if rows.shape[1] != width or pblock.shape[1] != nc or poffset.shape[0] != np_:
+            raise ValueError("steps: the rows or the point map do not match the model")
+        views = [(work[w, 0:N], work[w, N:2 * N], work[w, 2 * N:3 * N], work[w, 3 * N:4 * N], work[w, 4 * N:])
+                 for w in range(2)]
+        cdef double[::1] u0, v0, acc0, a0, lam0, u, v, acc, a, lam
+        for k in range(count):
+            u0, v0, acc0, a0, lam0 = views[cur]
+            u, v, acc, a, lam = views[1 - cur]
+            with nogil:
+                status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full,
+                                       tol, max_iter, length, scale, max_rate, share, max(cap, tol), tracing)
+            if self.pending is not None:
+                err, self.pending = self.pending, None
+                self.have_factor = False
+                raise err
+            if status != S_CONVERGED:
+                break
+            cur, done = 1 - cur, done + 1
+            iterations += self.last_iterations
+            t = t + h
+            power_new = self.power
+            dissipated = dissipated + 0.5 * h * (power + power_new)
+            power, scale = power_new, self.scale
+            if (first + k) % every != 0 and not (last_row and k == count - 1):
+                continue
+            if r >= rows.shape[0]:
+                raise ValueError("steps: more rows than `rows` holds")
+            row, q = &rows[r, 0], &work[cur, 0]
+            row[0] = t
+            for i in range(np_):
+                acc_sum = 0.0
+                for j in range(nc):
+                    acc_sum += pblock[i, j] * q[pcols[j]]
+                row[1 + i] = acc_sum + poffset[i]
+            self._energies(q, &work[cur, N], en)
+            c = 1 + np_
+            row[c], row[c + 1], row[c + 2], row[c + 3] = en[0], en[1], en[2], dissipated
+            row[c + 4] = en[0] + en[1] + en[2] + dissipated
+            for b in range(self.nbodies):
+                for i in range(3):
+                    row[c + 5 + 3 * b + i] = q[self.bstart[b] + i]
+            r += 1
+        return done, status, cur, r, t, dissipated, power, scale, iterations, self.last_iterations
 
     cdef int _iterate(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0,
                       const double[::1] a0, const double[::1] lam0, double[::1] u, double[::1] v,

@@ -82,10 +82,11 @@ def test_the_newton_tolerance_follows_tol_time(tmp_path):
     tight = run(parse_case(data), tmp_path / "tight", progress=False)
     assert loose["error_control"]["newton_tol"] == pytest.approx(1e-6)
     assert tight["error_control"]["newton_tol"] == 1e-9
-    # Fewer iterations (measured 259 against 397), and the tip where the tight run has it
-    # within Newton's share of the local error over the steps (both take the same 71 steps).
+    # Fewer iterations, and the tip where the tight run has it within Newton's share of the
+    # local error over the steps (their controllers, seeing estimates a Newton error apart,
+    # take 72 and 71 steps).
     assert loose["timing"]["newton_iterations"] < 0.8 * tight["timing"]["newton_iterations"]
-    assert loose["steps"] == tight["steps"]
+    assert abs(loose["steps"] - tight["steps"]) <= 2
     z = [s["points"][0]["position"][2] for s in (loose, tight)]
     assert abs(z[0] - z[1]) <= tight["steps"] * 0.1 * 1e-5 * 0.4
     assert abs(z[0] - z[1]) > 0     # (the two runs did differ)

@@ -2,6 +2,7 @@
 checkpoint and ends where an uninterrupted run ends; folders that cannot be resumed and
 changed cases get one line and exit code 2."""
 import csv
+import dataclasses
 import json
 import os
 import resource
@@ -144,15 +145,15 @@ def test_a_full_disk_then_resume(tmp_path, reference, capsys):
 def test_modified_newton_resumes_to_the_newton_tolerance(tmp_path, reference, monkeypatch, capsys):
     """The carried Newton matrix is rebuilt at the first resumed step, so the iterates
     differ; each step still converges to tol × length = 4e-9 m, and the ends agree to that."""
-    real, sent = ancf.dynamic.Integrator.advance, []
+    sent = []
 
-    def advance(self, s, h, depth=0):
+    def interrupt(s, h):
         if s.t > 0.3 and not sent:      # Ctrl-C, in the middle of a step
             sent.append(os.kill(os.getpid(), signal.SIGINT))
-        return real(self, s, h, depth)
+            return True
     path, out = write(tmp_path, "strip.toml", STRIP), tmp_path / "o"
     with monkeypatch.context() as m:
-        m.setattr(ancf.dynamic.Integrator, "advance", advance)
+        at_each_step(m, interrupt)
         assert main(["run", str(path), "--out", str(out), "--quiet"]) == 130
     assert "interrupted by SIGINT at t = 0.302 s (step 151 of 500)" in capsys.readouterr().err
     assert main(["run", "--resume", str(out), "--quiet"]) == 0, capsys.readouterr().err
@@ -180,14 +181,37 @@ def test_a_run_stopped_before_its_first_row_resumes_from_the_start(tmp_path, ref
     assert "warnings" not in summary(out)     # (no rows to read back is not worth one)
 
 
-def fail_after(monkeypatch, t_fail):
-    real = ancf.dynamic.Integrator.advance
+def at_each_step(monkeypatch, action):
+    """action(s, h) at the start of each step of h from state s, single or in a compiled batch:
+    it may raise a SimulationError (the step fails) or return True (a batch then ends after
+    this step, so that a signal it sent stops the run there, as between single steps)."""
+    real, real_steps = ancf.dynamic.Integrator.advance, ancf.dynamic.Integrator.steps
 
-    def advance(self, s, h, depth=0):
+    def advance(self, s, h, depth=0, failed=None):
+        action(s, h)
+        return real(self, s, h, depth, failed)
+
+    def steps(self, s, h, count, first, every, last_row, rows, points):
+        t = s.t
+        for k in range(count):      # the batch's steps start at these t (it adds them up alike)
+            try:
+                stop = action(dataclasses.replace(s, t=t), h)
+            except SimulationError as err:
+                new, done, written, failed = real_steps(self, s, h, k, first, every, False, rows, points)
+                return new, done, written, failed or err
+            if stop:
+                return real_steps(self, s, h, k + 1, first, every, False, rows, points)
+            t += h
+        return real_steps(self, s, h, count, first, every, last_row, rows, points)
+    monkeypatch.setattr(ancf.dynamic.Integrator, "advance", advance)
+    monkeypatch.setattr(ancf.dynamic.Integrator, "steps", steps)
+
+
+def fail_after(monkeypatch, t_fail):
+    def fail(s, h):
         if s.t + h > t_fail:
             raise SimulationError(f"Newton did not converge in step t = {s.t:.6g} -> {s.t + h:.6g} s (a test)")
-        return real(self, s, h, depth)
-    monkeypatch.setattr(ancf.dynamic.Integrator, "advance", advance)
+    at_each_step(monkeypatch, fail)
 
 
 def test_a_failed_run_resumes_from_its_last_converged_state(tmp_path, reference, monkeypatch, capsys):

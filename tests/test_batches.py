@@ -1,0 +1,114 @@
+"""Fixed steps run in compiled batches (ancf.commands.Batches, ancf.stepper.Stepper.steps)
+write what single steps write: the same rows, frames and summary, to round-off."""
+import csv
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from ancf import dynamic
+from ancf.case import load_case
+from ancf.commands import Batches, run
+from ancf.solvers import SimulationError
+
+
+def loaded_plate(every=3, **solver):
+    case = load_case("loaded_plate")
+    return dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.2, **solver),
+                               output=dataclasses.replace(case.output, plot=False, vtk_every=7, every=every))
+
+
+def table(path):
+    with open(path, newline="") as fh:
+        return np.array(list(csv.reader(fh))[1:], dtype=float)
+
+
+def both(case, tmp_path, monkeypatch):
+    """(summary, folder) of the run in batches, and of the same run one step at a time."""
+    out = {}
+    for batched in (True, False):
+        with monkeypatch.context() as m:
+            if not batched:
+                m.setattr(dynamic.Integrator, "batches", property(lambda self: False))
+            folder = tmp_path / ("batched" if batched else "single")
+            out[batched] = run(case, folder, progress=False), folder
+    return out[True], out[False]
+
+
+def assert_same_runs(a, b):
+    (sa, da), (sb, db) = a, b
+    assert sa["status"] == sb["status"] == "ok"
+    for key in ("steps", "t"):
+        assert sa[key] == sb[key]
+    for key in ("newton_iterations", "factorizations"):
+        assert sa["timing"][key] == sb["timing"][key]
+    for name in ("points.csv", "energies.csv", "bodies.csv"):
+        ta, tb = table(da / name), table(db / name)
+        assert ta.shape == tb.shape
+        assert np.array_equal(ta[:, 0], tb[:, 0])
+        # the points' positions are summed in another order (1e-12 m is the rows' last digit)
+        np.testing.assert_allclose(ta[:, 1:], tb[:, 1:], rtol=1e-11, atol=1e-13, err_msg=name)
+    assert (da / "plate.pvd").read_text() == (db / "plate.pvd").read_text()
+    assert sorted(p.name for p in (da / "vtk").iterdir()) == sorted(p.name for p in (db / "vtk").iterdir())
+
+
+def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch):
+    sizes = []
+    run_batch = Batches.run
+
+    def spy(self, state, n, end):
+        new, done, failed, scheduled = run_batch(self, state, n, end)
+        sizes.append((n, done))
+        return new, done, failed, scheduled
+    monkeypatch.setattr(Batches, "run", spy)
+    a = both(loaded_plate(), tmp_path, monkeypatch)
+    assert_same_runs(*a)
+    summary, folder = a[0]
+    # 100 steps: the first 99 in batches, none past a frame (every 7th step), the last alone;
+    # rows every 3rd step, at the frames and at the end
+    assert sum(done for _, done in sizes) == 99 and max(done for _, done in sizes) > 4
+    assert not any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
+    steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
+    assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
+    assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
+
+
+def test_a_step_that_fails_in_a_batch_is_halved_as_a_single_step_is(tmp_path, monkeypatch):
+    # With at most five Newton iterations a step, some of the 100 steps are taken in halves.
+    a, b = both(loaded_plate(max_iter=5), tmp_path, monkeypatch)
+    assert a[0]["steps"] > 120
+    assert_same_runs(a, b)
+
+
+def test_a_batch_refuses_buffers_of_another_model():
+    case = loaded_plate()
+    from ancf import system
+    from ancf.dynamic import Integrator
+    model = system.system_of(case)
+    integ = Integrator(model, 2e-3)
+    s = integ.initial_state()
+    rows = np.empty((4, 3))
+    with pytest.raises(ValueError, match="rows or the point map"):
+        integ.steps(s, 2e-3, 2, 1, 1, False, rows, (np.zeros(1, dtype=np.int_), np.zeros((3, 1)), np.zeros(3)))
+    assert integ.timing.steps == 0
+
+
+def test_a_run_failing_in_a_batch_keeps_its_rows_and_says_where(tmp_path, monkeypatch):
+    """With at most three iterations a step, the 32nd step fails even in eighths: both ways the
+    files hold the rows of the 31 steps before it, and the summary says where it failed."""
+    out = {}
+    for batched in (True, False):
+        with monkeypatch.context() as m:
+            if not batched:
+                m.setattr(dynamic.Integrator, "batches", property(lambda self: False))
+            folder = tmp_path / str(batched)
+            with pytest.raises(SimulationError, match="halving the step"):
+                run(loaded_plate(every=1, max_iter=3), folder, progress=False)
+            out[batched] = json.loads((folder / "summary.json").read_text()), table(folder / "points.csv")
+    (sa, ra), (sb, rb) = out[True], out[False]
+    where = [s["error"].split(". Output up to")[0] for s in (sa, sb)]
+    assert sa["status"] == "failed" and where[0] == where[1] and "t = 0.06375 -> 0.064 s" in where[0]
+    assert sa["t"] == sb["t"] == pytest.approx(0.062) and ra[-1, 0] == pytest.approx(sa["t"], abs=1e-12)
+    assert len(ra) == 32
+    np.testing.assert_allclose(ra, rb, rtol=1e-11, atol=1e-13)
