@@ -106,35 +106,41 @@ def _modes(case, out, progress):
 
 
 class Batches:
-    """Fixed steps in compiled batches (ancf.dynamic.Integrator.steps) with their rows, each
-    batch ending at a VTK frame's step and lasting about BATCH_S of wall time, so that a
-    signal or the progress bar waits no longer than that."""
+    """Steps in compiled batches (ancf.dynamic.Integrator.steps) with their rows, each batch
+    ending at a VTK frame's step and lasting about BATCH_S of wall time, so that a signal or
+    the progress bar waits no longer than that. Fixed steps, or error-controlled ones
+    (`control`, an ancf.dynamic.StepControl, up to t_end)."""
 
     BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 4
 
-    def __init__(self, integ, rec, every, vtk_every):
+    def __init__(self, integ, rec, every, vtk_every, control=None, t_end=0.0):
         self.integ, self.rec, self.every, self.vtk_every = integ, rec, every, vtk_every
+        self.control = control.batch(integ, t_end) if control else None
         self.points = rec.point_map()
         self.rows = np.empty((self.BATCH_MAX, rec.row_width))
 
-    def run(self, state, n, end):
-        """Steps n + 1 … up to `end` at most from state (step n): (the last converged state, steps
-        done, the SimulationError of the step that failed or None, whether the last step done
-        had its row written)."""
-        tm, dt, vtk = self.integ.timing, self.integ.dt, self.vtk_every
+    def run(self, state, n, end, h):
+        """Steps n + 1 … (up to `end` at most) of h from state (step n): (the last converged state,
+        steps done, the SimulationError of the step that failed or None, whether the last step
+        done had its row written, the next h, the error of a step the controller must redo or
+        None)."""
+        tm, vtk = self.integ.timing, self.vtk_every
         count = min(self.BATCH_MAX, end - n, max(1, int(self.BATCH_S * tm.steps / tm.total)) if tm.total > 0
                     else self.FIRST)
         if vtk:
             count = min(count, vtk - n % vtk)
         frame = bool(vtk) and (n + count) % vtk == 0
-        state, done, written, failed = self.integ.steps(state, dt, count, n + 1, self.every, frame, self.rows,
-                                                        self.points)
+        out = self.integ.steps(state, h, count, n + 1, self.every, frame, self.rows, self.points,
+                               self.control)
+        state, done, written, failed = out[:4]
+        h, redo = out[4:] if self.control else (h, None)
         self.rec.record_rows(self.rows[:written])
         n += done
         at_frame = frame and done == count
         if at_frame:
             self.rec.frame(state.t, state.u, state.v)
-        return state, done, failed, done > 0 and (n % self.every == 0 or at_frame)
+        last = self.control is not None and state.t >= self.control[0] * (1 - 1e-12)
+        return state, done, failed, done > 0 and (n % self.every == 0 or at_frame or last), h, redo
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
@@ -197,14 +203,16 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
         if start is not None:
             checkpoint(force=True)
-        batched = integ.batches and not control and not fields      # (fields are sampled row by row)
-        batch = Batches(integ, rec, every, vtk_every) if batched else None
+        batched = integ.batches and not fields      # (fields are sampled row by row)
+        batch = Batches(integ, rec, every, vtk_every, control, solver.t_end) if batched else None
         with single_thread_blas(), step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:
-                failed = None
-                if batch and n + 1 < n_steps:   # steps before the last, in compiled batches
-                    state, done, failed, scheduled = batch.run(state, n, n_steps - 1)
+                failed = redo = None
+                # In compiled batches: fixed steps before the last, error-controlled ones to the end
+                if batch and (control or n + 1 < n_steps):
+                    end = n + Batches.BATCH_MAX if control else n_steps - 1
+                    state, done, failed, scheduled, h, redo = batch.run(state, n, end, h)
                     n += done
                     if done:
                         at = (state, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (
@@ -212,16 +220,16 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                         if scheduled:
                             checkpoint()
                         if bar:
-                            bar.update(done)
+                            bar.update(state.t - bar.n if control else done)
                         if stop.signum:     # the files end at this step, as below
                             if not scheduled:
                                 rec.record(state.t, state.u, integ.energies(state), n, state.v)
                             break
-                    if failed is None:
+                    if failed is None and redo is None:
                         continue
                 n += 1
                 if control:         # error-controlled steps: the controller picks the next h
-                    new, h = control.step(integ, state, min(h, solver.t_end - state.t))
+                    new, h = control.step(integ, state, min(h, solver.t_end - state.t), failed, redo)
                     last = new.t >= solver.t_end * (1 - 1e-12)
                 else:
                     last = n == n_steps

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ancf.solvers import DirectSolver, SimulationError, newton_matrix
-from ancf.stepper import CONVERGED, NOT_FINITE, SINGULAR
+from ancf.stepper import CONVERGED, NOT_FINITE, REJECTED, SINGULAR
 
 
 def _failure(kind, s, h, detail):
@@ -247,33 +247,44 @@ class Integrator:
         """Whether steps() can run several steps in compiled code (the compiled step)."""
         return self._stepper is not None
 
-    def steps(self, s, h, count, first, every, last_row, rows, points):
+    def steps(self, s, h, count, first, every, last_row, rows, points, control=None):
         """Up to `count` steps of h from s in compiled code (ancf.stepper.Stepper.steps), with the
         output rows of steps first, first + 1, … that are multiples of `every` (and of the last,
         with last_row) in `rows`; points: the output points' map (ancf.output.Recorder.point_map).
 
+        control: StepControl.batch's, for error-controlled steps (h the first one's try; the
+        batch ends at its t_end).
+
         Returns (the last converged state, steps done, rows written, the SimulationError of the
-        step that failed or None): advance(state, h, failed=error) halves that step.
+        step that failed or None, and with control, the next step's h and the error of a step
+        the controller must redo, or None): advance(state, h, failed=error) halves a failed
+        step, StepControl.step(..., failed=, error=) takes either.
         """
         st, t0 = self._stepper, time.perf_counter()
         before = self._counters()
         n, m = len(s.u), len(s.lam)
         work = np.empty((2, 4 * n + m))
         work[0] = np.concatenate((s.u, s.v, s.acc, s.a, s.lam))
-        done, outcome, cur, written, t, dissipated, power, scale, iterations, it = st.steps(
+        done, outcome, cur, written, t, dissipated, power, scale, iterations, it, h, error = st.steps(
             work, count, s.t, h, first, every, last_row, rows, s.dissipated, s.damping_power, s.scale,
             self.am, self.af, self.gamma, self.beta, self.newton == "full", self.tol, self.max_iter,
-            self._length, MAX_RATE, self.newton_share, self.newton_cap, *points)
+            self._length, MAX_RATE, self.newton_share, self.newton_cap, *points, control=control)
         self._add_timing(before)
         tm = self.timing
-        tm.iterations += iterations
-        tm.steps += done
+        # (a step the controller redoes counts, as it does one step at a time)
+        tm.iterations += iterations + (it if outcome == REJECTED else 0)
+        tm.steps += done + (outcome == REJECTED)
         tm.total += time.perf_counter() - t0
         x = work[cur]
         new = s if not done else State(t, x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:],
                                        dissipated, power, scale)
-        failed = None if outcome == CONVERGED else self._outcome_error(outcome, it, new, h)
-        return new, done, written, failed
+        if control is not None and done:
+            new.h_next = h
+        tried = h if control is None else min(h, control[0] - new.t)     # the step that failed
+        failed = None if outcome in (CONVERGED, REJECTED) else self._outcome_error(outcome, it, new, tried)
+        if control is None:
+            return new, done, written, failed
+        return new, done, written, failed, h, error if outcome == REJECTED else None
 
     def _accept(self, s, h, u, v, acc, a, lam, iterations, t0, power, scale):
         if power is None:
@@ -314,13 +325,15 @@ SAFETY, MAX_GROWTH, HISTORY, REDO = 0.8, 1.5, 5, 2.0
 class StepControl:
     """Error-controlled step sizes for generalized-α (an option; fixed steps are the default).
 
-    The local error of the positions is estimated as h²·|β − 1/6|·max|a_{n+1} − a_n| over the
-    position coordinates (Zienkiewicz & Xie's estimate for Newmark, here with the
-    acceleration-like variable a that generalized-α's position update uses); tol·length is
-    its target. The estimate is noisy (numerically damped high frequencies), so h follows the
+    The local error of the positions is estimated as h²·|β − 1/6|·max|q̈_{n+1} − q̈_n| over the
+    position coordinates (Zienkiewicz & Xie's estimate for Newmark); tol·length is its target.
+    The estimate is noisy (numerically damped high frequencies), so h follows the
     (target/error)^(1/3) rule from the largest of the last few estimates: it shrinks as soon
     as one is above target, grows (by 25 % or more; each new h costs a factorisation) only
     when all are well below it, and a step more than twice above target is redone.
+
+    step() takes one step; compiled batches (Integrator.steps with batch()) estimate the error
+    as step() does and call accept() after each step, and leave a step to redo to step().
     """
     tol: float
     h_max: float
@@ -328,17 +341,26 @@ class StepControl:
     rejected: int = 0
     recent: list = field(default_factory=list)
     positions: np.ndarray = field(default=None, repr=False)   # of the model, found at the first step
+    limit: float = 0.0          # tol × the model's length (m)
+    weight: float = 0.0         # |β − 1/6| of the integrator
 
-    def step(self, integ, s, h):
-        """(the accepted state, the next step size) from s with a first try of h."""
-        limit = self.tol * integ.model.length
+    def prepare(self, integ):
+        """What the controller needs of the model, found at its first step."""
         if self.positions is None:
-            self.positions = integ.model.position_coordinates()
-        positions = self.positions
-        weight = abs(integ.beta - 1 / 6)
+            self.positions = np.asarray(integ.model.position_coordinates(), dtype=np.int_)
+            self.limit, self.weight = self.tol * integ.model.length, abs(integ.beta - 1 / 6)
+
+    def step(self, integ, s, h, failed=None, error=None):
+        """(the accepted state, the next step size) from s with a first try of h. A first try
+        already made (Integrator.steps) is given by its SimulationError (`failed`) or, where its
+        error was too large, by that `error`."""
+        self.prepare(integ)
+        limit, positions, weight = self.limit, self.positions, self.weight
         while True:
-            new = integ.advance(s, h)
-            error = h * h * weight * float(np.abs(new.acc[positions] - s.acc[positions]).max(initial=0.0))
+            if error is None:
+                new = integ.advance(s, h, failed=failed)
+                failed = None
+                error = h * h * weight * float(np.abs(new.acc[positions] - s.acc[positions]).max(initial=0.0))
             if error <= REDO * limit:
                 break
             self.rejected += 1
@@ -348,7 +370,15 @@ class StepControl:
                 raise SimulationError(f"error control: the step fell below {self.h_min:g} s at t = "
                                       f"{s.t:.6g} s (local error {error:.3e} m against {limit:.3e} m); "
                                       "raise [solver] tol_time")
+            error = None
         new.error = error
+        h = self.accept(error, h)
+        new.h_next = h          # kept in checkpoints, so that a resumed run goes on with it
+        return new, h
+
+    def accept(self, error, h):
+        """The next step size after a step of h accepted with this error (at most REDO·limit)."""
+        limit = self.limit
         self.recent = (self.recent + [error])[-HISTORY:]
         factor = SAFETY * (limit / max(max(self.recent), 1e-300)) ** (1 / 3)
         if error > limit:
@@ -357,5 +387,9 @@ class StepControl:
         elif factor > 1.25 and len(self.recent) == HISTORY:
             h = min(h * min(factor, MAX_GROWTH), self.h_max)
             self.recent.clear()
-        new.h_next = h          # kept in checkpoints, so that a resumed run goes on with it
-        return new, h
+        return h
+
+    def batch(self, integ, t_end):
+        """Integrator.steps' `control` for error-controlled steps up to t_end."""
+        self.prepare(integ)
+        return t_end, self.accept, self.positions, self.weight, REDO * self.limit

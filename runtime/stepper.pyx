@@ -55,7 +55,9 @@ cdef enum:
     S_NOT_FINITE = 1
     S_NOT_CONVERGED = 2
     S_SINGULAR = 3
-CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR = S_CONVERGED, S_NOT_FINITE, S_NOT_CONVERGED, S_SINGULAR
+    S_REJECTED = 4      # (Stepper.steps: an error-controlled step's error above the redo limit)
+CONVERGED, NOT_FINITE, NOT_CONVERGED, SINGULAR, REJECTED = (S_CONVERGED, S_NOT_FINITE, S_NOT_CONVERGED,
+                                                            S_SINGULAR, S_REJECTED)
 # The border's fixed-size buffers: coordinates of one body (centre of mass and at most 4
 # orientation coordinates) and rows of the generated joint kernel. A derivation that needs
 # more is refused when a Stepper is built (layout "orientation_size", "joint_rows").
@@ -1389,7 +1391,7 @@ cdef class Stepper:
               bint last_row, double[:, ::1] rows, double dissipated, double power, double scale,
               double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
               double length, double max_rate, double share, double cap,
-              const long[::1] pcols, const double[:, ::1] pblock, const double[::1] poffset):
+              const long[::1] pcols, const double[:, ::1] pblock, const double[::1] poffset, control=None):
         """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
         one after the other), the new states in work's two rows in turn, without Python between
         them: the small models' steps cost less than the Python around each.
@@ -1400,29 +1402,43 @@ cdef class Stepper:
         centres of mass, as ancf.output.Recorder writes them. The dissipated energy, the damping
         power and the force scale are carried from step to step as ancf.dynamic does.
 
+        control = (t_end, accept, positions, weight, redo): error-controlled steps of
+        min(h, t_end − t) up to t_end (whose step has a row too), each with the local error
+        h²·weight·max|Δq̈| over the positions (ancf.dynamic.StepControl); a step whose error is
+        at most `redo` is accepted and h = accept(error, h) is the next one's, else the batch
+        stops before it (REJECTED) and the controller redoes it.
+
         Stops at the first step that does not converge. Returns (steps done, outcome of the last
         step tried, the row of work with the last converged state, rows written, its t, dissipated,
-        power, scale, the converged steps' iterations, the last step's)."""
+        power, scale, the converged steps' iterations, the last step's, h, the last error)."""
         cdef Py_ssize_t N = self.N, m = self.m, np_ = pblock.shape[0], nc = pcols.shape[0]
         cdef Py_ssize_t i, j, b, c, r = 0, width = 1 + np_ + 5 + 3 * self.nbodies
         cdef int k, status = S_CONVERGED, cur = 0, done = 0
         cdef long iterations = 0
-        cdef double power_new, acc_sum, en[3]
+        cdef double power_new, acc_sum, en[3], hk = h, error = 0.0, change
+        cdef double t_end = INFINITY, t_stop = INFINITY, weight = 0.0, redo = INFINITY
         cdef double* row
         cdef const double* q
-        cdef bint tracing = self.trace is not None
+        cdef const long[::1] positions = pcols[:0]
+        cdef bint tracing = self.trace is not None, controlled = control is not None, final = False
         if work.shape[0] != 2 or work.shape[1] != 4 * N + m:
             raise ValueError(f"steps: work must be (2, {4 * N + m}), got ({work.shape[0]}, {work.shape[1]})")
         if rows.shape[1] != width or pblock.shape[1] != nc or poffset.shape[0] != np_:
             raise ValueError("steps: the rows or the point map do not match the model")
+        if controlled:
+            t_end, accept, positions, weight, redo = control
+            t_stop = t_end * (1 - 1e-12)
         views = [(work[w, 0:N], work[w, N:2 * N], work[w, 2 * N:3 * N], work[w, 3 * N:4 * N], work[w, 4 * N:])
                  for w in range(2)]
         cdef double[::1] u0, v0, acc0, a0, lam0, u, v, acc, a, lam
         for k in range(count):
+            if t >= t_stop:
+                break
+            hk = min(h, t_end - t) if controlled else h
             u0, v0, acc0, a0, lam0 = views[cur]
             u, v, acc, a, lam = views[1 - cur]
             with nogil:
-                status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full,
+                status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, hk, am, af, gamma, beta, full,
                                        tol, max_iter, length, scale, max_rate, share, max(cap, tol), tracing)
             if self.pending is not None:
                 err, self.pending = self.pending, None
@@ -1430,13 +1446,23 @@ cdef class Stepper:
                 raise err
             if status != S_CONVERGED:
                 break
+            if controlled:      # (as StepControl: the largest change of a position's q̈)
+                change = 0.0
+                for i in range(positions.shape[0]):
+                    change = max(change, fabs(acc[positions[i]] - acc0[positions[i]]))
+                error = hk * hk * weight * change
+                if error > redo:
+                    status = S_REJECTED
+                    break
+                h = accept(error, hk)
             cur, done = 1 - cur, done + 1
             iterations += self.last_iterations
-            t = t + h
+            t = t + hk
             power_new = self.power
-            dissipated = dissipated + 0.5 * h * (power + power_new)
+            dissipated = dissipated + 0.5 * hk * (power + power_new)
             power, scale = power_new, self.scale
-            if (first + k) % every != 0 and not (last_row and k == count - 1):
+            final = t >= t_stop
+            if (first + k) % every != 0 and not (last_row and k == count - 1) and not final:
                 continue
             if r >= rows.shape[0]:
                 raise ValueError("steps: more rows than `rows` holds")
@@ -1455,7 +1481,7 @@ cdef class Stepper:
                 for i in range(3):
                     row[c + 5 + 3 * b + i] = q[self.bstart[b] + i]
             r += 1
-        return done, status, cur, r, t, dissipated, power, scale, iterations, self.last_iterations
+        return done, status, cur, r, t, dissipated, power, scale, iterations, self.last_iterations, h, error
 
     cdef int _iterate(self, const double[::1] u0, const double[::1] v0, const double[::1] acc0,
                       const double[::1] a0, const double[::1] lam0, double[::1] u, double[::1] v,

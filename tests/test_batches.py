@@ -57,10 +57,10 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     sizes = []
     run_batch = Batches.run
 
-    def spy(self, state, n, end):
-        new, done, failed, scheduled = run_batch(self, state, n, end)
-        sizes.append((n, done))
-        return new, done, failed, scheduled
+    def spy(self, state, n, end, h):
+        out = run_batch(self, state, n, end, h)
+        sizes.append((n, out[1]))
+        return out
     monkeypatch.setattr(Batches, "run", spy)
     a = both(loaded_plate(), tmp_path, monkeypatch)
     assert_same_runs(*a)
@@ -112,3 +112,23 @@ def test_a_run_failing_in_a_batch_keeps_its_rows_and_says_where(tmp_path, monkey
     assert sa["t"] == sb["t"] == pytest.approx(0.062) and ra[-1, 0] == pytest.approx(sa["t"], abs=1e-12)
     assert len(ra) == 32
     np.testing.assert_allclose(ra, rb, rtol=1e-11, atol=1e-13)
+
+
+def test_error_controlled_batches_write_what_single_steps_write(tmp_path, monkeypatch):
+    """tol_time = 1e-6 over 0.1 s: 193 steps of changing size, one of them redone (its first
+    try rejected in a batch, then redone by the controller one step at a time)."""
+    redone = []
+    run_batch = Batches.run
+
+    def spy(self, *args):
+        out = run_batch(self, *args)
+        redone.append(out[-1] is not None)
+        return out
+    monkeypatch.setattr(Batches, "run", spy)
+    case = loaded_plate(tol_time=1e-6, dt_max=5e-3)
+    case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.1))
+    a, b = both(case, tmp_path, monkeypatch)
+    assert_same_runs(a, b)
+    assert a[0]["steps"] == 193 and a[0]["error_control"] == b[0]["error_control"]
+    assert a[0]["error_control"]["rejected_steps"] == 1 and sum(redone) == 1
+    assert a[0]["t"] == pytest.approx(0.1, abs=1e-12)

@@ -2,7 +2,6 @@
 checkpoint and ends where an uninterrupted run ends; folders that cannot be resumed and
 changed cases get one line and exit code 2."""
 import csv
-import dataclasses
 import json
 import os
 import resource
@@ -182,27 +181,35 @@ def test_a_run_stopped_before_its_first_row_resumes_from_the_start(tmp_path, ref
 
 
 def at_each_step(monkeypatch, action):
-    """action(s, h) at the start of each step of h from state s, single or in a compiled batch:
-    it may raise a SimulationError (the step fails) or return True (a batch then ends after
-    this step, so that a signal it sent stops the run there, as between single steps)."""
+    """action(s, h) at the start of each step of h from state s, single or in compiled batches
+    (then run one step at a time): it may raise a SimulationError (the step fails) or return
+    True (a batch then ends after this step, so that a signal it sent stops the run there)."""
     real, real_steps = ancf.dynamic.Integrator.advance, ancf.dynamic.Integrator.steps
 
     def advance(self, s, h, depth=0, failed=None):
         action(s, h)
         return real(self, s, h, depth, failed)
 
-    def steps(self, s, h, count, first, every, last_row, rows, points):
-        t = s.t
-        for k in range(count):      # the batch's steps start at these t (it adds them up alike)
+    def steps(self, s, h, count, first, every, last_row, rows, points, control=None):
+        done = written = 0
+        failed = redo = None
+        for k in range(count):
+            if control is not None and s.t >= control[0] * (1 - 1e-12):
+                break
             try:
-                stop = action(dataclasses.replace(s, t=t), h)
+                stop = action(s, h if control is None else min(h, control[0] - s.t))
             except SimulationError as err:
-                new, done, written, failed = real_steps(self, s, h, k, first, every, False, rows, points)
-                return new, done, written, failed or err
-            if stop:
-                return real_steps(self, s, h, k + 1, first, every, False, rows, points)
-            t += h
-        return real_steps(self, s, h, count, first, every, last_row, rows, points)
+                failed = err
+                break
+            out = real_steps(self, s, h, 1, first + k, every, last_row and k == count - 1, rows[written:],
+                             points, control)
+            s, d, w, failed = out[:4]
+            if control is not None:
+                h, redo = out[4:]
+            done, written = done + d, written + w
+            if failed or redo is not None or stop:
+                break
+        return (s, done, written, failed) + ((h, redo) if control is not None else ())
     monkeypatch.setattr(ancf.dynamic.Integrator, "advance", advance)
     monkeypatch.setattr(ancf.dynamic.Integrator, "steps", steps)
 
@@ -334,15 +341,15 @@ def test_an_error_controlled_run_resumes_with_its_step_size(tmp_path, monkeypatc
     assert main(["run", str(path), "--out", str(whole), "--quiet"]) == 0
     steps = summary(whole)["steps"]
     assert steps > 500                  # more steps than t_end/dt: a step count says nothing here
-    real, sent = ancf.dynamic.Integrator.advance, []
+    sent = []
 
-    def advance(self, s, h, depth=0):
+    def interrupt(s, h):
         if s.t > 0.6 and not sent:
             sent.append(os.kill(os.getpid(), signal.SIGINT))
-        return real(self, s, h, depth)
+            return True
     out = tmp_path / "o"
     with monkeypatch.context() as m:
-        m.setattr(ancf.dynamic.Integrator, "advance", advance)
+        at_each_step(m, interrupt)
         assert main(["run", str(path), "--out", str(out), "--quiet"]) == 130
     h_next = load(out).state.h_next
     assert 0 < h_next <= 0.01 and load(out).step > 0.6 * steps / 2
