@@ -1,7 +1,7 @@
 """Whole runs with fixed steps in compiled batches (ancf.commands.Batches, the default) against
 the same runs one step at a time, interleaved so that the machine's drift hits both alike.
 
-    OMP_NUM_THREADS=1 python bench/bench_batches.py                  # 3 cases, 7 rounds
+    OMP_NUM_THREADS=1 python bench/bench_batches.py                  # 4 runs, 7 rounds
     OMP_NUM_THREADS=1 python bench/bench_batches.py --rounds 11 --vtk   # with the cases' VTK frames
 
 wall_time_s from summary.json (figures off; VTK off unless --vtk), median of the rounds;
@@ -18,7 +18,9 @@ from ancf.case import load_case
 from ancf.commands import run
 
 BENCH = Path(__file__).parent / "cases"
-CASES = ("loaded_plate", str(BENCH / "strip_6x1.toml"), str(BENCH / "strip_12x1_mass.toml"))
+# (case, [solver] overrides): the last is error-controlled
+CASES = (("loaded_plate", {}), (str(BENCH / "strip_6x1.toml"), {}), (str(BENCH / "strip_12x1_mass.toml"), {}),
+         ("loaded_plate", {"tol_time": 1e-5, "dt_max": 0.1}))
 BATCHES = dynamic.Integrator.batches
 
 
@@ -39,11 +41,11 @@ def main():
     args = ap.parse_args()
     print("| case | steps | one step at a time (s) | in batches (s) | ratio |")
     print("|---|---|---|---|---|")
-    for name in CASES:
+    for name, solver in CASES:
         case = load_case(name)
         o = case.output
-        case = dataclasses.replace(case, output=dataclasses.replace(o, plot=False,
-                                                                   vtk_every=o.vtk_every if args.vtk else 0))
+        case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, **solver),
+                                   output=dataclasses.replace(o, plot=False, vtk_every=o.vtk_every if args.vtk else 0))
         walls = {True: [], False: []}
         work = set()
         for _ in range(args.rounds):
@@ -54,8 +56,8 @@ def main():
         if len(work) != 1:
             raise SystemExit(f"{name}: the work differs between the two ways: {work}")
         single, batched = statistics.median(walls[False]), statistics.median(walls[True])
-        print(f"| {Path(name).stem} | {work.pop()[0]:,} | {single:.3f} | {batched:.3f} | {batched / single:.2f}× |",
-              flush=True)
+        label = Path(name).stem + "".join(f", {k} = {v:g}" for k, v in solver.items())
+        print(f"| {label} | {work.pop()[0]:,} | {single:.3f} | {batched:.3f} | {batched / single:.2f}× |", flush=True)
 
 
 if __name__ == "__main__":
