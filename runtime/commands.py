@@ -111,7 +111,8 @@ class Batches:
     the progress bar waits no longer than that. Fixed steps, or error-controlled ones
     (`control`, an ancf.dynamic.StepControl, up to t_end)."""
 
-    BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 4
+    # (the first batch is one step: a large model's step alone can take seconds)
+    BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 1
 
     def __init__(self, integ, rec, every, vtk_every, control=None, t_end=0.0):
         self.integ, self.rec, self.every, self.vtk_every = integ, rec, every, vtk_every
