@@ -412,14 +412,16 @@ class Recorder:
         return 1 + 3 * len(self.points) + len(ENERGIES) + (3 * len(self.model.bodies) if self._bodies else 0)
 
     def point_map(self):
-        """(cols, block, offset): the output points' positions as block · q[cols] + offset for the
-        system coordinates q (whose first ones are the plate's unknowns), for the compiled steps."""
+        """(indptr, indices, data, offset): the output points' positions as P q + offset for the
+        system coordinates q (whose first ones are the plate's unknowns), P in CSR (16 numbers a
+        row), for the compiled steps."""
         plate = self.model.plate
         fixed = plate.x0.copy()
         fixed[plate.free] = 0.0
         P = self.P[:, plate.free].tocsr()
-        cols = np.unique(P.indices).astype(np.int_)
-        return cols, np.ascontiguousarray(P[:, cols].toarray()), self.P @ fixed
+        P.sort_indices()
+        return (P.indptr.astype(np.intc), P.indices.astype(np.intc), P.data.astype(float),
+                np.asarray(self.P @ fixed, dtype=float))
 
     def record_rows(self, rows):
         """Rows of the compiled steps (ancf.stepper.Stepper.steps: t, the points' positions, the

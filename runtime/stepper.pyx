@@ -1391,14 +1391,15 @@ cdef class Stepper:
               bint last_row, double[:, ::1] rows, double dissipated, double power, double scale,
               double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
               double length, double max_rate, double share, double cap,
-              const long[::1] pcols, const double[:, ::1] pblock, const double[::1] poffset, control=None):
+              const int[::1] pptr, const int[::1] pcols, const double[::1] pvals, const double[::1] poffset,
+              control=None):
         """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
         one after the other), the new states in work's two rows in turn, without Python between
         them: the small models' steps cost less than the Python around each.
 
         A step whose number (first, first + 1, …) is a multiple of `every`, and the last one with
-        `last_row`, adds a row to `rows`: t, the output points' positions (pblock · u[pcols] +
-        poffset), the energies (kinetic, strain, external, dissipated, total) and the bodies'
+        `last_row`, adds a row to `rows`: t, the output points' positions (P q + poffset, P in CSR
+        as pptr, pcols, pvals), the energies (kinetic, strain, external, dissipated, total) and the bodies'
         centres of mass, as ancf.output.Recorder writes them. The dissipated energy, the damping
         power and the force scale are carried from step to step as ancf.dynamic does.
 
@@ -1411,7 +1412,7 @@ cdef class Stepper:
         Stops at the first step that does not converge. Returns (steps done, outcome of the last
         step tried, the row of work with the last converged state, rows written, its t, dissipated,
         power, scale, the converged steps' iterations, the last step's, h, the last error)."""
-        cdef Py_ssize_t N = self.N, m = self.m, np_ = pblock.shape[0], nc = pcols.shape[0]
+        cdef Py_ssize_t N = self.N, m = self.m, np_ = poffset.shape[0]
         cdef Py_ssize_t i, j, b, c, r = 0, width = 1 + np_ + 5 + 3 * self.nbodies
         cdef int k, status = S_CONVERGED, cur = 0, done = 0
         cdef long iterations = 0
@@ -1419,11 +1420,12 @@ cdef class Stepper:
         cdef double t_end = INFINITY, t_stop = INFINITY, weight = 0.0, redo = INFINITY
         cdef double* row
         cdef const double* q
-        cdef const long[::1] positions = pcols[:0]
+        cdef const long[::1] positions = self.bstart[:0]
         cdef bint tracing = self.trace is not None, controlled = control is not None, final = False
         if work.shape[0] != 2 or work.shape[1] != 4 * N + m:
             raise ValueError(f"steps: work must be (2, {4 * N + m}), got ({work.shape[0]}, {work.shape[1]})")
-        if rows.shape[1] != width or pblock.shape[1] != nc or poffset.shape[0] != np_:
+        if (rows.shape[1] != width or pptr.shape[0] != np_ + 1 or pcols.shape[0] != pvals.shape[0]
+                or pcols.shape[0] < pptr[np_] or (pcols.shape[0] and (np.min(pcols) < 0 or np.max(pcols) >= N))):
             raise ValueError("steps: the rows or the point map do not match the model")
         if controlled:
             t_end, accept, positions, weight, redo = control
@@ -1470,8 +1472,8 @@ cdef class Stepper:
             row[0] = t
             for i in range(np_):
                 acc_sum = 0.0
-                for j in range(nc):
-                    acc_sum += pblock[i, j] * q[pcols[j]]
+                for j in range(pptr[i], pptr[i + 1]):
+                    acc_sum += pvals[j] * q[pcols[j]]
                 row[1 + i] = acc_sum + poffset[i]
             self._energies(q, &work[cur, N], en)
             c = 1 + np_
