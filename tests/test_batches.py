@@ -133,3 +133,14 @@ def test_error_controlled_batches_write_what_single_steps_write(tmp_path, monkey
     assert a[0]["steps"] == 193 and a[0]["error_control"] == b[0]["error_control"]
     assert a[0]["error_control"]["rejected_steps"] == 1 and sum(redone) == 1
     assert a[0]["t"] == pytest.approx(0.1, abs=1e-12)
+
+
+@pytest.mark.parametrize("variant", ["hht-alpha", "full Newton", "revolute joint"])
+def test_batches_follow_single_steps_for_other_methods_and_joints(variant, tmp_path, monkeypatch):
+    case = loaded_plate(**({"method": "hht-alpha"} if variant == "hht-alpha" else
+                           {"newton": "full"} if variant == "full Newton" else {}))
+    case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.06))
+    if variant == "revolute joint":
+        body = dataclasses.replace(case.bodies[0], joint="revolute", axis=(0.0, 1.0, 0.0))
+        case = dataclasses.replace(case, bodies=(body,))
+    assert_same_runs(*both(case, tmp_path, monkeypatch))
