@@ -119,6 +119,8 @@ class Batches:
         self.control = control.batch(integ, t_end) if control else None
         self.points = rec.point_map()
         self.rows = np.empty((self.BATCH_MAX, rec.row_width))
+        # the rows' states, for the fields (sampled in Python, row by row)
+        self.states = np.empty((self.BATCH_MAX, 2 * integ.model.n)) if rec.fields else None
 
     def run(self, state, n, end, h):
         """Steps n + 1 … (up to `end` at most) of h from state (step n): (the last converged state,
@@ -132,10 +134,10 @@ class Batches:
             count = min(count, vtk - n % vtk)
         frame = bool(vtk) and (n + count) % vtk == 0
         out = self.integ.steps(state, h, count, n + 1, self.every, frame, self.rows, self.points,
-                               self.control)
+                               self.control, self.states)
         state, done, written, failed = out[:4]
         h, redo = out[4:] if self.control else (h, None)
-        self.rec.record_rows(self.rows[:written])
+        self.rec.record_rows(self.rows[:written], self.states)
         n += done
         at_frame = frame and done == count
         if at_frame:
@@ -204,8 +206,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         at = (state, done, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
         if start is not None:
             checkpoint(force=True)
-        batched = integ.batches and not fields      # (fields are sampled row by row)
-        batch = Batches(integ, rec, every, vtk_every, control, solver.t_end) if batched else None
+        batch = Batches(integ, rec, every, vtk_every, control, solver.t_end) if integ.batches else None
         with single_thread_blas(), step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:

@@ -398,13 +398,17 @@ class Recorder:
         if self.fields:
             if v is None and "velocity" in self.fields:
                 raise ValueError("the velocity field needs the velocities: record(..., v=...)")
-            values = self._sampler.evaluate(x, None if v is None else velocity_of(self.model, v))
-            row = np.column_stack([values[f].reshape(len(self.points), -1) for f in self.fields])
-            self._field_rows.write(t, row.ravel().tolist())
+            self._field_rows.write(t, self._field_row(x, v))
         if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
             self.flush()
         if self.vtk and step % self.vtk_every == 0:
             self.vtk.write(t, x, v, u)
+
+    def _field_row(self, x, v):
+        """fields.csv's numbers at global coordinates x and system velocities v (or None)."""
+        values = self._sampler.evaluate(x, None if v is None else velocity_of(self.model, v))
+        row = np.column_stack([values[f].reshape(len(self.points), -1) for f in self.fields])
+        return row.ravel().tolist()
 
     @property
     def row_width(self):
@@ -423,21 +427,27 @@ class Recorder:
         return (P.indptr.astype(np.intc), P.indices.astype(np.intc), P.data.astype(float),
                 np.asarray(self.P @ fixed, dtype=float))
 
-    def record_rows(self, rows):
+    def record_rows(self, rows, states=None):
         """Rows of the compiled steps (ancf.stepper.Stepper.steps: t, the points' positions, the
-        energies in ENERGIES' order, the bodies' centres of mass), as record writes them."""
+        energies in ENERGIES' order, the bodies' centres of mass), as record writes them; with
+        fields, `states` holds each row's u and v (for them)."""
         if not len(rows):
             return
         p3 = 3 * len(self.points)
         t, pos = rows[:, 0], rows[:, 1:1 + p3].copy()
         if self.fields:
-            raise ValueError("record_rows: fields are sampled by record, one row at a time")
+            if states is None or len(states) < len(rows):
+                raise ValueError("record_rows: fields need the rows' states")
+            n = states.shape[1] // 2
+            block = [self._field_row(self.model.full(q[:n]), q[n:]) for q in states[:len(rows)]]
         self.times.extend(t.tolist())
         self.positions.extend(pos.reshape(len(rows), -1, 3))
         self._points.write_block(t, pos)
         self._energies.write_block(t, rows[:, 1 + p3:1 + p3 + len(ENERGIES)])
         if self._bodies:
             self._body_rows.write_block(t, rows[:, 1 + p3 + len(ENERGIES):])
+        if self.fields:
+            self._field_rows.write_block(t, np.array(block))
         if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
             self.flush()
 

@@ -1392,7 +1392,7 @@ cdef class Stepper:
               double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
               double length, double max_rate, double share, double cap,
               const int[::1] pptr, const int[::1] pcols, const double[::1] pvals, const double[::1] poffset,
-              control=None):
+              control=None, double[:, ::1] states=None):
         """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
         one after the other), the new states in work's two rows in turn, without Python between
         them: the small models' steps cost less than the Python around each.
@@ -1400,7 +1400,8 @@ cdef class Stepper:
         A step whose number (first, first + 1, …) is a multiple of `every`, and the last one with
         `last_row`, adds a row to `rows`: t, the output points' positions (P q + poffset, P in CSR
         as pptr, pcols, pvals), the energies (kinetic, strain, external, dissipated, total) and the bodies'
-        centres of mass, as ancf.output.Recorder writes them. The dissipated energy, the damping
+        centres of mass, as ancf.output.Recorder writes them; with `states`, that step's u and v
+        (one row of 2N numbers a row of `rows`, for the fields). The dissipated energy, the damping
         power and the force scale are carried from step to step as ancf.dynamic does.
 
         control = (t_end, accept, positions, weight, redo): error-controlled steps of
@@ -1427,6 +1428,8 @@ cdef class Stepper:
         if (rows.shape[1] != width or pptr.shape[0] != np_ + 1 or pcols.shape[0] != pvals.shape[0]
                 or pcols.shape[0] < pptr[np_] or (pcols.shape[0] and (np.min(pcols) < 0 or np.max(pcols) >= N))):
             raise ValueError("steps: the rows or the point map do not match the model")
+        if states is not None and (states.shape[0] < rows.shape[0] or states.shape[1] != 2 * N):
+            raise ValueError(f"steps: states must be ({rows.shape[0]}, {2 * N}) at least")
         if controlled:
             t_end, accept, positions, weight, redo = control
             t_stop = t_end * (1 - 1e-12)
@@ -1482,6 +1485,8 @@ cdef class Stepper:
             for b in range(self.nbodies):
                 for i in range(3):
                     row[c + 5 + 3 * b + i] = q[self.bstart[b] + i]
+            if states is not None:
+                memcpy(&states[r, 0], q, 2 * N * sizeof(double))    # (u and v, one after the other)
             r += 1
         return done, status, cur, r, t, dissipated, power, scale, iterations, self.last_iterations, h, error
 

@@ -43,7 +43,8 @@ def assert_same_runs(a, b):
         assert sa[key] == sb[key]
     for key in ("newton_iterations", "factorizations"):
         assert sa["timing"][key] == sb["timing"][key]
-    for name in ("points.csv", "energies.csv", "bodies.csv"):
+    names = ["points.csv", "energies.csv", "bodies.csv"] + (["fields.csv"] if (db / "fields.csv").exists() else [])
+    for name in names:
         ta, tb = table(da / name), table(db / name)
         assert ta.shape == tb.shape
         assert np.array_equal(ta[:, 0], tb[:, 0])
@@ -144,3 +145,14 @@ def test_batches_follow_single_steps_for_other_methods_and_joints(variant, tmp_p
         body = dataclasses.replace(case.bodies[0], joint="revolute", axis=(0.0, 1.0, 0.0))
         case = dataclasses.replace(case, bodies=(body,))
     assert_same_runs(*both(case, tmp_path, monkeypatch))
+
+
+def test_batches_sample_the_fields_of_each_row(tmp_path, monkeypatch):
+    case = loaded_plate()
+    case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.06),
+                               output=dataclasses.replace(case.output, fields=("velocity", "eps11", "kappa22")))
+    a, b = both(case, tmp_path, monkeypatch)
+    assert_same_runs(a, b)
+    rows = table(a[1] / "fields.csv")
+    assert rows.shape == (len(table(a[1] / "points.csv")), 1 + 3 * (3 + 1 + 1))
+    assert np.abs(rows[1:, 1:4]).max() > 0.01          # the velocity of a falling plate, m/s

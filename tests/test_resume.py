@@ -190,7 +190,7 @@ def at_each_step(monkeypatch, action):
         action(s, h)
         return real(self, s, h, depth, failed)
 
-    def steps(self, s, h, count, first, every, last_row, rows, points, control=None):
+    def steps(self, s, h, count, first, every, last_row, rows, points, control=None, states=None):
         done = written = 0
         failed = redo = None
         for k in range(count):
@@ -202,7 +202,7 @@ def at_each_step(monkeypatch, action):
                 failed = err
                 break
             out = real_steps(self, s, h, 1, first + k, every, last_row and k == count - 1, rows[written:],
-                             points, control)
+                             points, control, None if states is None else states[written:])
             s, d, w, failed = out[:4]
             if control is not None:
                 h, redo = out[4:]
