@@ -207,6 +207,20 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
         if start is not None:
             checkpoint(force=True)
         batch = Batches(integ, rec, every, vtk_every, control, solver.t_end) if integ.batches else None
+
+        def reached(new, n, scheduled, steps):
+            """Step n done (its row written if scheduled): the checkpoint's state, the progress bar;
+            at a signal, the row of this step (left out of the checkpoint). Whether to stop."""
+            nonlocal at
+            if stop.signum and not scheduled:
+                rec.record(new.t, new.u, integ.energies(new), n, new.v)
+            at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new, n) + at[2:]
+            if scheduled:
+                checkpoint()
+            if bar:
+                bar.update(new.t - bar.n if control else steps)
+            return stop.signum is not None     # SIGINT / SIGTERM: the files end at this step
+
         with single_thread_blas(), step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:
@@ -216,17 +230,8 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                     end = n + Batches.BATCH_MAX if control else n_steps - 1
                     state, done, failed, scheduled, h, redo = batch.run(state, n, end, h)
                     n += done
-                    if done:
-                        at = (state, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (
-                            state, n) + at[2:]
-                        if scheduled:
-                            checkpoint()
-                        if bar:
-                            bar.update(state.t - bar.n if control else done)
-                        if stop.signum:     # the files end at this step, as below
-                            if not scheduled:
-                                rec.record(state.t, state.u, integ.energies(state), n, state.v)
-                            break
+                    if done and reached(state, n, scheduled, done):
+                        break
                     if failed is None and redo is None:
                         continue
                 n += 1
@@ -237,17 +242,11 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                     last = n == n_steps
                     new = integ.advance(state, min(solver.dt, solver.t_end - state.t) if last else solver.dt,
                                         failed=failed)
-                scheduled = n % every == 0 or last or (vtk_every and n % vtk_every == 0)
-                if scheduled or stop.signum:
-                    rec.record(new.t, new.u, integ.energies(new), n, new.v)
-                at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new,
-                                                                                                  n) + at[2:]
-                state = new
+                scheduled = bool(n % every == 0 or last or (vtk_every and n % vtk_every == 0))
                 if scheduled:
-                    checkpoint()
-                if bar:
-                    bar.update(state.t - bar.n if control else 1)
-                if stop.signum:     # SIGINT / SIGTERM: the files end at this step
+                    rec.record(new.t, new.u, integ.energies(new), n, new.v)
+                state = new
+                if reached(new, n, scheduled, 1):
                     break
     except SimulationError as err:
         error = f"{err}. Output up to t = {state.t:.6g} s is in {Path(out)}"

@@ -1381,11 +1381,15 @@ cdef class Stepper:
         with nogil:
             status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, h, am, af, gamma, beta, full, tol,
                                    max_iter, length, scale_prev, max_rate, share, max(cap, tol), tracing)
-        if self.pending is not None:        # an exception of the sparse factoriser (or Ctrl-C in it)
+        self._raise_pending()
+        return status, self.last_iterations
+
+    def _raise_pending(self):
+        """Raise an exception of the sparse factoriser (or Ctrl-C in it) kept while the GIL was off."""
+        if self.pending is not None:
             err, self.pending = self.pending, None
             self.have_factor = False
             raise err
-        return status, self.last_iterations
 
     def steps(self, double[:, ::1] work, int count, double t, double h, long first, long every,
               bint last_row, double[:, ::1] rows, double dissipated, double power, double scale,
@@ -1445,10 +1449,7 @@ cdef class Stepper:
             with nogil:
                 status = self._iterate(u0, v0, acc0, a0, lam0, u, v, acc, a, lam, hk, am, af, gamma, beta, full,
                                        tol, max_iter, length, scale, max_rate, share, max(cap, tol), tracing)
-            if self.pending is not None:
-                err, self.pending = self.pending, None
-                self.have_factor = False
-                raise err
+            self._raise_pending()
             if status != S_CONVERGED:
                 break
             if controlled:      # (as StepControl: the largest change of a position's q̈)
