@@ -40,17 +40,22 @@ def mesh_option(text):
 
 def _simulation(command):
     def run(args):
-        # `run` forks its figure process first: Matplotlib's import (1–2 s) then has the idle
-        # core while this one imports the rest and builds the model; the fork is small.
-        from ancf.workers import FigureProcess
-        figures = FigureProcess() if command == "run" else None
+        # `run` forks its figure process and its VTK writer first: Matplotlib's import (1–2 s)
+        # then has the idle core while this one imports the rest and builds the model, and
+        # neither fork is from a large process (whose pages the steps would then copy).
+        from ancf.workers import FigureProcess, WriterProcess
+        figures = writer = None
         try:
-            return simulation(args, figures)
+            if command == "run":
+                figures = FigureProcess()
+                writer = WriterProcess()
+            return simulation(args, figures, writer)
         finally:
-            if figures is not None:
-                figures.close()         # (drawn, or not needed: at once)
+            for process in (figures, writer):
+                if process is not None:
+                    process.close()     # (done, or not needed: at once)
 
-    def simulation(args, figures):
+    def simulation(args, figures, writer):
         import dataclasses
 
         from ancf import budget
@@ -90,7 +95,8 @@ def _simulation(command):
             say(err)
             return 2
         extra = ({"meshes": args.meshes, "scheduler": args.scheduler, "workers": args.workers}
-                 if command == "convergence" else {"figures": figures} if command == "run" else {})
+                 if command == "convergence" else
+                 {"figures": figures, "writer": writer} if command == "run" else {})
         base = ({"command": command, "case": case.source, "title": case.title} if case is not None
                 else {"command": command, "resumed": str(out)})
         code, message = 0, None
@@ -99,7 +105,8 @@ def _simulation(command):
                 with terminate_as_interrupt(), output_folder(out, base):
                     if resume is not None:
                         from ancf.resume import resume as go_on
-                        go_on(out, args.case, args.mesh, progress=not args.quiet, figures=figures)
+                        go_on(out, args.case, args.mesh, progress=not args.quiet, figures=figures,
+                              writer=writer)
                     else:
                         COMMANDS[command](case, out, progress=not args.quiet, **extra)
             except (OutputError, CaseError, ResumeError) as err:       # nothing was computed

@@ -147,7 +147,8 @@ class Batches:
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
-             progress=True, title="", summary=None, fields=(), case=None, start=None, figures=None):
+             progress=True, title="", summary=None, fields=(), case=None, start=None, figures=None,
+             writer=None):
     """Integrate from rest at the reference state to solver.t_end; returns the summary.
 
     On failure the summary says so (status, error) and the files written so far stay.
@@ -155,7 +156,9 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     DIR/state.npz (ancf.resume). start: an ancf.resume.Checkpoint of this run to go on from.
     figures: the ancf.workers.FigureProcess to draw the figures (`ancf run` forks it before
     its imports), else one is forked here; it is ended when the figures are drawn, or at once
-    without `plot`.
+    without `plot`. writer: an ancf.workers.WriterProcess for the VTK frames (`ancf run` forks
+    it before its imports too), with `case` (whose model this is), else the frames' writer is
+    forked from this process; ended at once without frames.
     """
     share, cap = solver.truncation_share
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
@@ -171,10 +174,10 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     t0 = time.perf_counter()
     if start is None:
         resume.discard(out)
-        rec = Recorder(out, model, output_points, vtk_every, fields)
+        rec = Recorder(out, model, output_points, vtk_every, fields, writer=writer, case=case)
         state, done = integ.initial_state(), 0
     else:
-        rec = resume.reopen(out, start, model, output_points, vtk_every, fields)
+        rec = resume.reopen(out, start, model, output_points, vtk_every, fields, writer, case)
         state, done = start.state, start.step
         resume.restore_timing(integ.timing, start.timing)
         t0 -= start.wall_time_s           # the wall time counts the run's earlier part too
@@ -322,17 +325,19 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     return summary
 
 
-def run(case, out="out", progress=True, start=None, figures=None):
+def run(case, out="out", progress=True, start=None, figures=None, writer=None):
     """Dynamic simulation of a case; writes summary.json, points.csv, energies.csv, VTK, PNG,
     and what `ancf run --resume` needs (ancf.resume). start: a checkpoint in `out` to go on from;
-    figures: a FigureProcess to draw the figures (see simulate)."""
+    figures: a FigureProcess to draw the figures, writer: a WriterProcess for the VTK frames
+    (see simulate)."""
     model = system.system_of(case)
     o = case.output
     summary = _base_summary(case, "run")
     if start is not None:
         summary["resumed_from"] = start.state.t
     return simulate(model, case.solver, o.points, out, o.vtk_every, o.every, o.plot, progress,
-                    case.title or "", summary, o.fields, case=case, start=start, figures=figures)
+                    case.title or "", summary, o.fields, case=case, start=start, figures=figures,
+                    writer=writer)
 
 
 def convergence(case, out="out", progress=True, meshes=((2, 2), (4, 2), (6, 2), (8, 2)), scheduler=None,

@@ -89,14 +89,41 @@ FRAMES_AHEAD = 16      # frames handed to the writer process and not yet written
 
 
 def _frame_writer(series, conn, parent_end):
-    """The writer process: frames from conn until None, one answer a frame, in order ("done",
-    or ("error", err) for the first that fails, "skipped" after it), then "closed". Forked,
-    so it has the series as the parent had it."""
+    """The writer process forked from the run (VTKSeries._start): it has the series as the
+    parent had it."""
     workers.in_child(parent_end)
     try:    # meshio's import (0.1 s) while the parent's first steps run (a failure: at the first frame)
         import meshio  # noqa: F401
     except Exception:                       # noqa: BLE001
         pass
+    _serve(series, conn)
+
+
+def serve_case(conn):
+    """The writer process forked before the run's imports (ancf.workers.WriterProcess): its
+    series is built from the first message, (case, out, per_element, collection rows, frames
+    done), the model from the case as the parent built it; then frames as _frame_writer."""
+    try:
+        message = conn.recv()
+        if message is None:                 # closed before its first frame
+            conn.send(("closed",))
+            return
+    except (EOFError, OSError):
+        return
+    series = error = None
+    try:
+        from ancf.system import system_of
+        case, out, per_element, rows, done = message
+        series = VTKSeries(out, system_of(case), per_element, in_line=True)
+        series._rows, series._done = list(rows), done
+    except Exception as err:                # noqa: BLE001 (the first frame's answer)
+        error = workers.portable(err)
+    _serve(series, conn, error)
+
+
+def _serve(series, conn, error=None):
+    """Frames from conn until None, one answer a frame, in order ("done", or ("error", err)
+    for the first that fails, `error` if given, "skipped" after it), then "closed"."""
     failed = False
     try:
         while (item := conn.recv()) is not None:
@@ -104,6 +131,8 @@ def _frame_writer(series, conn, parent_end):
                 conn.send(("skipped",))
                 continue
             try:
+                if error is not None:
+                    raise error
                 series._frame(*item)
                 conn.send(("done",))
             except Exception as err:        # noqa: BLE001 (the parent raises it)
@@ -128,7 +157,10 @@ class VTKSeries:
     before); `failed` stays true, so that no checkpoint lists frames past it.
     """
 
-    def __init__(self, out, model, per_element=4):
+    def __init__(self, out, model, per_element=4, writer=None, case=None, in_line=False):
+        """writer: an ancf.workers.WriterProcess forked before the run, given its case (the
+        model's): it writes the frames, and this process, larger by then, forks none; in_line:
+        frames written here."""
         self.dir = Path(out) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.model = model
@@ -140,10 +172,18 @@ class VTKSeries:
         self._error, self._reported = None, False
         self._process = self._conn = None
         self._pending = collections.deque()     # frames handed to the process, not yet answered
-        self._in_line = model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not workers.can_fork()
-        if not self._in_line:
+        self._in_line = in_line or model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not workers.can_fork()
+        # (the series goes to a writer forked first with the first frame, so that it has the
+        # collection as restore() leaves it)
+        self._handover = None
+        taken = writer.take() if writer is not None and case is not None and not self._in_line else None
+        if taken is not None:
+            (self._conn, self._process), self._handover = taken, (case, per_element)
+        elif not self._in_line:
             # Started at once: begun at the first frame, its import held up the loaded plate's
-            # steps for 0.08 s, once FRAMES_AHEAD frames were waiting for it.
+            # steps for 0.08 s, once FRAMES_AHEAD frames were waiting for it. Forked from this
+            # process, now large: the fork costs the loaded plate's run 0.06-0.08 s (its later
+            # writes to pages the child shares), which a WriterProcess forked first saves.
             self._start()
 
     def write(self, t, x, v=None, q=None):
@@ -169,6 +209,10 @@ class VTKSeries:
             self._collect(wait=True)
         self._raise()                       # (the writer may have ended meanwhile)
         try:
+            if self._handover is not None:
+                case, per_element = self._handover
+                self._conn.send((case, str(self.dir.parent), per_element, self._rows, self._done))
+                self._handover = None
             self._conn.send(item)
         except OSError:                     # the writer is gone: say why
             self._collect(wait=True)
@@ -336,8 +380,9 @@ class _Rows:
 class Recorder:
     """Time series of the output points and the energies, written row by row."""
 
-    def __init__(self, out, model, points, vtk_every=0, fields=(), append=False):
-        """append: go on with the files in `out` (a resumed run, ancf.resume), not new ones."""
+    def __init__(self, out, model, points, vtk_every=0, fields=(), append=False, writer=None, case=None):
+        """append: go on with the files in `out` (a resumed run, ancf.resume), not new ones;
+        writer, case: for the VTK frames (VTKSeries), and the writer ended if there are none."""
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.model, self.points = model, [tuple(p) for p in points]
@@ -356,7 +401,9 @@ class Recorder:
                                             ["t"] + [f"{c}{i + 1}" for i in range(len(self.points))
                                                                    for c in "xyz"], append)
         self._ef, self._energies = self._open("energies.csv", ["t", *ENERGIES], append)
-        self.vtk = VTKSeries(self.out, model) if vtk_every else None
+        self.vtk = VTKSeries(self.out, model, writer=writer, case=case) if vtk_every else None
+        if writer is not None and not vtk_every:
+            writer.close()
         self.fields = tuple(fields)
         if self.fields:
             self._sampler = FieldSampler(model, self.points)

@@ -234,9 +234,10 @@ def _end_of_rows(path, rows, row_t=None):
         return fh.tell()
 
 
-def reopen(out, start, model, points, vtk_every, fields):
+def reopen(out, start, model, points, vtk_every, fields, writer=None, case=None):
     """The Recorder of a resumed run: CSVs cut back to the checkpoint and appended to, its
-    VTK frames kept (later ones removed). Every file is checked before any is cut."""
+    VTK frames kept (later ones removed). Every file is checked before any is cut. writer,
+    case: as ancf.output.Recorder's."""
     from ancf.output import Recorder
     out = Path(out)
     if start.state.u.shape != (model.n,):
@@ -248,7 +249,7 @@ def reopen(out, start, model, points, vtk_every, fields):
             for name in names}
     for name, end in ends.items():
         os.truncate(out / name, end)
-    rec = Recorder(out, model, points, vtk_every, fields, append=True)
+    rec = Recorder(out, model, points, vtk_every, fields, append=True, writer=writer, case=case)
     if rec.vtk:
         rec.vtk.restore(start.frames)
     return rec
@@ -272,9 +273,9 @@ def check_folder(out):
         raise ResumeError(f"--resume {out}: no such folder")
 
 
-def resume(out, case=None, mesh=None, progress=True, figures=None):
+def resume(out, case=None, mesh=None, progress=True, figures=None, writer=None):
     """Go on with the run in DIR to its t_end. case (a path or bundled name) and mesh, when
-    given, must give the case DIR was run with. figures: as ancf.commands.simulate's."""
+    given, must give the case DIR was run with. figures, writer: as ancf.commands.simulate's."""
     from ancf.commands import run
     from ancf.guard import Interrupted
     from ancf.solvers import SimulationError
@@ -298,7 +299,7 @@ def resume(out, case=None, mesh=None, progress=True, figures=None):
                           "with its own case; to change it, start a new run")
     previous = _previous_status(out)
     try:
-        return run(given, out, progress, start=start, figures=figures)
+        return run(given, out, progress, start=start, figures=figures, writer=writer)
     except Interrupted:
         raise
     except SimulationError as err:

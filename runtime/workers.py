@@ -1,5 +1,6 @@
-"""Forked worker processes beside a run's steps: the figure process, and the fork, start and
-stop that the VTK writer (ancf.output.VTKSeries) shares with it.
+"""Forked worker processes beside a run's steps: the figure process, the VTK writer forked
+before the run (WriterProcess), and the fork, start and stop that the VTK writer
+(ancf.output.VTKSeries) shares with them.
 
 Standard library only, so that the command line can fork the figure process before it
 imports NumPy, SciPy and the model: Matplotlib's import then runs on the second core while
@@ -185,4 +186,50 @@ class FigureProcess:
         """End the process: at once, or (wait) once it has sent its answer and ends."""
         if self._process is not None:
             stop(self._conn, self._process, wait)
+        self._conn = self._process = None
+
+
+def _writer_worker(conn, parent_end):
+    """The VTK writer forked first: what frames need is imported here while the parent imports
+    the same, and the series comes with the first message (ancf.output.serve_case)."""
+    in_child(parent_end)
+    # One BLAS thread, as the steps take it: a frame's small products gain nothing from more,
+    # and a pool's spinning threads would take the core the steps run on.
+    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[name] = "1"
+    try:
+        import meshio  # noqa: F401
+
+        import ancf.case  # noqa: F401 (what the case it is sent unpickles to: 0.3 s of imports)
+        import ancf.system  # noqa: F401 (the model, from the case)
+        from ancf.output import serve_case
+    except Exception:                       # noqa: BLE001 (the parent finds it gone, and says so)
+        return
+    serve_case(conn)
+
+
+class WriterProcess:
+    """A VTK writer process forked while this process is small (`ancf run` does so before its
+    imports, beside the figure process), for the run's ancf.output.VTKSeries to take. A fork
+    from the running process itself costs that process a copy of each page it then writes
+    that the child still shares: 0.06-0.08 s of the loaded plate's 0.4 s (bench/README.md).
+    `take()` hands it over (None if it is gone); `close()` ends it if nobody took it."""
+
+    def __init__(self):
+        self._conn = self._process = None
+        if can_fork():
+            self._conn, self._process = fork(_writer_worker, "ancf-vtk")
+
+    def take(self):
+        """(the parent's end of its pipe, the process), or None: gone, or taken before."""
+        alive = self._process is not None and self._process.is_alive()
+        taken = (self._conn, self._process) if alive else None
+        if taken is None:
+            self.close()
+        self._conn = self._process = None
+        return taken
+
+    def close(self):
+        if self._process is not None:
+            stop(self._conn, self._process, wait=False)
         self._conn = self._process = None

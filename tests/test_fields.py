@@ -10,6 +10,7 @@ from pathlib import Path
 import meshio
 import numpy as np
 import pytest
+import tomllib
 
 import ancf.output
 import ancf.workers
@@ -424,6 +425,82 @@ def test_an_interrupt_in_the_middle_of_a_frame_stops_the_writer(tmp_path):
     series.close()                          # at once, and without raising again
     listed = (tmp_path / "plate.pvd").read_text()
     assert "plate_00000.vtu" in listed and "plate_00001.vtu" not in listed
+
+
+# A 2 x 1 strip with a body on a fixed joint, so that a frame has both blocks (plate, bodies).
+WRITER_CASE = ('[plate]\nlength = 0.4\nwidth = 0.2\nthickness = 0.0004\n[material]\ndensity = 7554\n'
+               'E = 189e9\nnu = 0.3\n[mesh]\nn1 = 2\nn2 = 1\n[[boundary]]\nedge = "p1=0"\ntype = "clamped"\n'
+               '[[body]]\nmass = 0.1\ninertia = [1e-5, 1e-5, 1e-5]\nattach = [0.4, 0.1]\njoint = "fixed"\n'
+               'size = [0.05, 0.05, 0.01]\n')
+
+
+def _frames(tmp_path, name, model, **kw):
+    """Three frames of a swinging strip (positions, velocities, the body's coordinates): the
+    series, and the writer process it had."""
+    series = VTKSeries(tmp_path / name, model, **kw)
+    rng = np.random.default_rng(5)
+    for k in range(3):
+        u = rng.normal(scale=1e-3, size=model.n)
+        series.write(0.1 * k, model.full(u), rng.normal(size=model.n), u)
+    process = series._process
+    series.close()
+    return series, process
+
+
+def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path):
+    # `ancf run` forks its VTK writer before its imports (ancf.workers.WriterProcess), and the
+    # writer builds its own model from the case: the files must be those of a writer forked
+    # from the run, which has the run's model as it is, to the byte.
+    from ancf.system import system_of
+    case = parse_case(tomllib.loads(WRITER_CASE))
+    model = system_of(case)
+    writer = ancf.workers.WriterProcess()
+    pid = writer._process.pid
+    _, process = _frames(tmp_path, "first", model, writer=writer, case=case)
+    assert process is not None and process.pid == pid and writer.take() is None
+    _frames(tmp_path, "late", model)
+    names = sorted(p.name for p in (tmp_path / "late" / "vtk").iterdir())
+    assert names == [f"{kind}_{k:05d}.vtu" for kind in ("bodies", "plate") for k in range(3)]
+    assert sorted(p.name for p in (tmp_path / "first" / "vtk").iterdir()) == names
+    for name in names:
+        assert (tmp_path / "first" / "vtk" / name).read_bytes() == (tmp_path / "late" / "vtk" / name).read_bytes()
+    assert (tmp_path / "first" / "plate.pvd").read_text() == (tmp_path / "late" / "plate.pvd").read_text()
+
+
+def test_a_writer_forked_first_says_why_it_cannot_write(tmp_path):
+    # Its series is built from the case it is sent: what stops that comes back with the first
+    # frame, as a writer's error does, and no frame is listed.
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    series = VTKSeries(tmp_path, model, writer=ancf.workers.WriterProcess(), case="not a case")
+    series.write(0.0, model.x0)
+    with pytest.raises(AttributeError, match="str"):
+        series.flush()
+    series.close()
+    assert series.failed and "plate_00000" not in (tmp_path / "plate.pvd").read_text()
+
+
+def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended(tmp_path):
+    from ancf.output import Recorder
+    from ancf.system import system_of
+    case = parse_case(tomllib.loads(WRITER_CASE))
+    model = system_of(case)
+    writer = ancf.workers.WriterProcess()
+    gone = writer._process
+    os.kill(gone.pid, signal.SIGKILL)
+    gone.join()
+    series, process = _frames(tmp_path, "replaced", model, writer=writer, case=case)   # its own, forked here
+    assert process is not None and process is not gone and not series.failed
+    assert len(list((tmp_path / "replaced" / "vtk").glob("plate_*.vtu"))) == 3
+    writer = ancf.workers.WriterProcess()
+    process = writer._process
+    series = VTKSeries(tmp_path / "unused", model, writer=writer, case=case)
+    series.close()                  # no frame: the writer is told before it was sent a series
+    assert not process.is_alive() and "DataSet" not in (tmp_path / "unused" / "plate.pvd").read_text()
+    writer = ancf.workers.WriterProcess()
+    process = writer._process
+    Recorder(tmp_path / "bare", model, [(0.4, 0.1)], vtk_every=0, writer=writer, case=case).close()
+    process.join(10)
+    assert not process.is_alive()
 
 
 def test_a_writer_fault_mid_run_ends_in_a_failed_summary(tmp_path, monkeypatch, capsys):

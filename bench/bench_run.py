@@ -1,0 +1,74 @@
+"""The bundled loaded plate through `ancf run`, each run a fresh process, as a user runs it.
+
+    python bench/bench_run.py                 # 10 interleaved rounds of each variant (3 min)
+    python bench/bench_run.py --rounds 20
+
+Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
+frames off, and figures off with the VTK writer forked from the run itself (as before
+2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there). Each run's
+`wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
+figures after) and the process's whole wall time; medians and minima over the rounds, and
+the simulated 2 s over the median (faster than real time).
+"""
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from ancf.case import load_case
+
+LATE = ("import ancf.workers as w\n"
+        "class Gone(w.WriterProcess):\n"
+        "    def __init__(self):\n"
+        "        self._conn = self._process = None\n"
+        "w.WriterProcess = Gone\n")
+
+
+def variants(folder):
+    text = Path(load_case("loaded_plate").source).read_text()
+    cases = {}
+    for name, extra in (("defaults", ""), ("plot = false", "plot = false\n"),
+                        ("plot = false, vtk_every = 0", "plot = false\nvtk_every = 0\n")):
+        path = folder / f"{len(cases)}.toml"
+        path.write_text(text.replace("[output]\n", "[output]\n" + extra))
+        cases[name] = (path, "")
+    cases["plot = false, writer forked from the run"] = (cases["plot = false"][0], LATE)
+    return cases
+
+
+def run_once(path, prelude, out):
+    code = prelude + f"import sys\nfrom ancf.cli import main\nsys.exit(main(['run', {str(path)!r}, '--quiet', " \
+                     f"'--out', {str(out)!r}]))\n"
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    whole = time.perf_counter() - t0
+    return json.loads((out / "summary.json").read_text())["wall_time_s"], whole
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=10)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        cases = variants(folder)
+        times = {name: [] for name in cases}
+        for _ in range(args.rounds):
+            for name, (path, prelude) in cases.items():
+                times[name].append(run_once(path, prelude, folder / "out"))
+    print(f"{args.rounds} rounds, interleaved; wall_time_s of the summary and the whole process (s)\n")
+    print("| variant | wall_time_s median | min | × real time (median) | whole process median |")
+    print("|---|---|---|---|---|")
+    for name, runs in times.items():
+        walls = [w for w, _ in runs]
+        med = statistics.median(walls)
+        print(f"| {name} | {med:.3f} | {min(walls):.3f} | {2.0 / med:.1f}× | "
+              f"{statistics.median([p for _, p in runs]):.2f} |")
+
+
+if __name__ == "__main__":
+    main()
