@@ -4,8 +4,9 @@
     python bench/bench_run.py --rounds 20
 
 Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
-frames off, and figures off with the VTK writer forked from the run itself (as before
-2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there). Each run's
+frames off; figures off with the VTK writer forked from the run itself (as before
+2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there), and with a
+message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as before). Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
 the simulated 2 s over the median (faster than real time).
@@ -28,6 +29,9 @@ LATE = ("import ancf.workers as w\n"
         "w.WriterProcess = Gone\n")
 
 
+ONE = "import ancf.output\nancf.output.FRAMES_A_MESSAGE = 1\n"
+
+
 def variants(folder):
     text = Path(load_case("loaded_plate").source).read_text()
     cases = {}
@@ -37,6 +41,7 @@ def variants(folder):
         path.write_text(text.replace("[output]\n", "[output]\n" + extra))
         cases[name] = (path, "")
     cases["plot = false, writer forked from the run"] = (cases["plot = false"][0], LATE)
+    cases["plot = false, a message a frame"] = (cases["plot = false"][0], ONE)
     return cases
 
 

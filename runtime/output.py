@@ -86,6 +86,10 @@ def _collection_rows(t, names):
 
 
 FRAMES_AHEAD = 16      # frames handed to the writer process and not yet written, at most
+# Frames that come within GROUP_S of the last message to the writer wait to go with the next
+# (at most FRAMES_A_MESSAGE in one): each message wakes the writer on the other core, and cost
+# the run 0.25 ms of its own (the loaded plate: 101 frames, 4 ms apart).
+GROUP_S, FRAMES_A_MESSAGE = 0.025, 8
 
 
 def _frame_writer(series, conn, parent_end):
@@ -122,22 +126,26 @@ def serve_case(conn):
 
 
 def _serve(series, conn, error=None):
-    """Frames from conn until None, one answer a frame, in order ("done", or ("error", err)
-    for the first that fails, `error` if given, "skipped" after it), then "closed"."""
+    """Messages of frames from conn until None, one answer a message: a list of one a frame,
+    in order ("done", or ("error", err) for the first that fails, `error` if given, "skipped"
+    after it); then "closed"."""
     failed = False
     try:
-        while (item := conn.recv()) is not None:
-            if failed:
-                conn.send(("skipped",))
-                continue
-            try:
-                if error is not None:
-                    raise error
-                series._frame(*item)
-                conn.send(("done",))
-            except Exception as err:        # noqa: BLE001 (the parent raises it)
-                failed = True
-                conn.send(("error", workers.portable(err)))
+        while (items := conn.recv()) is not None:
+            answers = []
+            for item in items:
+                if failed:
+                    answers.append(("skipped",))
+                    continue
+                try:
+                    if error is not None:
+                        raise error
+                    series._frame(*item)
+                    answers.append(("done",))
+                except Exception as err:    # noqa: BLE001 (the parent raises it)
+                    failed = True
+                    answers.append(("error", workers.portable(err)))
+            conn.send(answers)
         conn.send(("closed",))
     except (EOFError, OSError):             # the parent is gone (maybe in the middle of a message)
         pass
@@ -171,7 +179,8 @@ class VTKSeries:
         self._done = 0                          # frames written (the collection lists only those)
         self._error, self._reported = None, False
         self._process = self._conn = None
-        self._pending = collections.deque()     # frames handed to the process, not yet answered
+        self._pending = collections.deque()     # messages of frames handed over, not yet answered
+        self._outbox, self._sent = [], -float("inf")    # frames for the next message, the last's time
         self._in_line = in_line or model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not workers.can_fork()
         # (the series goes to a writer forked first with the first frame, so that it has the
         # collection as restore() leaves it)
@@ -205,25 +214,43 @@ class VTKSeries:
             return
         if self._process is None:
             self._start()
-        while self._conn is not None and len(self._pending) >= FRAMES_AHEAD:
-            self._collect(wait=True)
+        while self._conn is not None and sum(map(len, self._pending)) + len(self._outbox) >= FRAMES_AHEAD:
+            if self._outbox:
+                self._send_or_raise()
+            else:
+                self._collect(wait=True)
         self._raise()                       # (the writer may have ended meanwhile)
+        self._outbox.append(item)
+        if len(self._outbox) >= FRAMES_A_MESSAGE or time.perf_counter() - self._sent >= GROUP_S:
+            self._send_or_raise()
+
+    def _send(self):
+        """The outbox's frames to the writer, in one message (its series first, to a writer
+        forked before the run)."""
+        items, self._outbox = self._outbox, []
         try:
             if self._handover is not None:
                 case, per_element = self._handover
                 self._conn.send((case, str(self.dir.parent), per_element, self._rows, self._done))
                 self._handover = None
-            self._conn.send(item)
+            self._conn.send(items)
+        except OSError:
+            raise
+        except BaseException:
+            # A second Ctrl-C in the middle of the message: the rest of the stream would be
+            # read as these frames', so the writer is stopped (the frames it answered stay).
+            self._abandon()
+            raise
+        self._pending.append([(item[0], item[1]) for item in items])
+        self._sent = time.perf_counter()
+
+    def _send_or_raise(self):
+        try:
+            self._send()
         except OSError:                     # the writer is gone: say why
             self._collect(wait=True)
             self._raise()
             raise
-        except BaseException:
-            # A second Ctrl-C in the middle of the message: the rest of the stream would be
-            # read as this frame's, so the writer is stopped (the frames it answered stay).
-            self._abandon()
-            raise
-        self._pending.append((t, names))
 
     def _start(self):
         self._conn, self._process = workers.fork(_frame_writer, "ancf-vtk", self)
@@ -236,6 +263,7 @@ class VTKSeries:
     def _abandon(self):
         self._end(kill=True)
         self._pending.clear()
+        self._outbox.clear()
         if self._error is None:             # (not raised again: the interrupt is the story)
             self._error, self._reported = RuntimeError("the VTK writer was stopped mid-frame"), True
 
@@ -252,21 +280,27 @@ class VTKSeries:
                     raise
                 except Exception as err:    # noqa: BLE001 (an answer that does not unpickle)
                     answer = ("error", RuntimeError(f"the VTK writer's answer could not be read: {err}"))
-                if answer[0] == "closed":
+                if answer == ("closed",):
                     self._conn.close()
                     self._conn = None
                     return
-                t, names = self._pending.popleft()
-                if answer[0] == "done":     # (the collection lists only frames written)
-                    self._rows += _collection_rows(t, names)
-                    self._done += 1
-                elif answer[0] == "error" and self._error is None:
-                    self._error = answer[1]
+                frames = self._pending.popleft()
+                if not isinstance(answer, list) or len(answer) != len(frames):
+                    answer = [answer if isinstance(answer, tuple) and answer[0] == "error" else
+                              ("error", RuntimeError(f"the VTK writer's answer is not one: {answer!r:.80}"))
+                              ] * len(frames)
+                for (t, names), one in zip(frames, answer):
+                    if one[0] == "done":    # (the collection lists only frames written)
+                        self._rows += _collection_rows(t, names)
+                        self._done += 1
+                    elif one[0] == "error" and self._error is None:
+                        self._error = one[1]
         except (EOFError, OSError):
             self._end()
             self._error = self._error or RuntimeError(
                 f"the VTK writer process ended unexpectedly (exit code {self._process.exitcode})")
             self._pending.clear()
+            self._outbox.clear()
 
     def _frame(self, t, names, x, v, q):
         import meshio
@@ -286,7 +320,7 @@ class VTKSeries:
     def busy(self):
         """Whether frames handed over are still being written."""
         self._collect()
-        return bool(self._pending)
+        return bool(self._pending or self._outbox)
 
     @property
     def failed(self):
@@ -301,6 +335,8 @@ class VTKSeries:
 
     def flush(self):
         """Wait until every frame handed over is written (or raise what stopped the writer)."""
+        if self._outbox and self._conn is not None:
+            self._send_or_raise()
         while self._conn is not None and self._pending:
             self._collect(wait=True)
         self._raise()
@@ -325,6 +361,8 @@ class VTKSeries:
             try:
                 if self._conn is not None:
                     try:
+                        if self._outbox:
+                            self._send()
                         self._conn.send(None)
                     except OSError:
                         pass                # (gone: _collect says so)

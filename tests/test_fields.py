@@ -420,7 +420,8 @@ def test_an_interrupt_in_the_middle_of_a_frame_stops_the_writer(tmp_path):
             return getattr(real, name)
     series._conn = Interrupted()
     with pytest.raises(KeyboardInterrupt):
-        series.write(0.1, model.x0)
+        series.write(0.1, model.x0)         # (or it waits for the next frames, to go with them)
+        series.flush()
     assert series.failed and not series._process.is_alive()
     series.close()                          # at once, and without raising again
     listed = (tmp_path / "plate.pvd").read_text()
@@ -445,6 +446,22 @@ def _frames(tmp_path, name, model, **kw):
     process = series._process
     series.close()
     return series, process
+
+
+def test_frames_that_come_together_go_to_the_writer_together(tmp_path, monkeypatch):
+    # Each message wakes the writer process: frames within GROUP_S of the last message wait
+    # for the next (FRAMES_A_MESSAGE at most), and close sends what waits.
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    monkeypatch.setattr(ancf.output, "GROUP_S", 60.0)
+    sends, real = [], VTKSeries._send
+    monkeypatch.setattr(VTKSeries, "_send", lambda self: (sends.append(len(self._outbox)), real(self))[1])
+    series = VTKSeries(tmp_path, model)
+    for k in range(10):
+        series.write(0.01 * k, model.x0)
+    assert series.busy
+    series.close()
+    assert sends == [1, ancf.output.FRAMES_A_MESSAGE, 9 - ancf.output.FRAMES_A_MESSAGE]
+    assert (tmp_path / "plate.pvd").read_text().count("<DataSet") == 10 and not series.failed
 
 
 def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path):
