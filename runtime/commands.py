@@ -106,10 +106,11 @@ def _modes(case, out, progress):
 
 
 class Batches:
-    """Steps in compiled batches (ancf.dynamic.Integrator.steps) with their rows, each batch
-    ending at a VTK frame's step and lasting about BATCH_S of wall time, so that a signal or
-    the progress bar waits no longer than that. Fixed steps, or error-controlled ones
-    (`control`, an ancf.dynamic.StepControl, up to t_end)."""
+    """Steps in compiled batches (ancf.dynamic.Integrator.steps) with their rows and VTK frames
+    (made after the batch from the states of its frames' rows), each batch lasting about
+    BATCH_S of wall time, so that a signal or the progress bar waits no longer than that.
+    Fixed steps, or error-controlled ones (`control`, an ancf.dynamic.StepControl, up to t_end).
+    (Batches that ended at each frame cost the loaded plate's run 85 more of them.)"""
 
     # (the first batch is one step: a large model's step alone can take seconds)
     BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 1
@@ -119,31 +120,38 @@ class Batches:
         self.control = control.batch(integ, t_end) if control else None
         self.points = rec.point_map()
         self.rows = np.empty((self.BATCH_MAX, rec.row_width))
-        # the rows' states, for the fields (sampled in Python, row by row)
-        self.states = np.empty((self.BATCH_MAX, 2 * integ.model.n)) if rec.fields else None
+        # the rows' states, for the fields and the frames (made in Python, row by row)
+        self.states = np.empty((self.BATCH_MAX, 2 * integ.model.n)) if rec.fields or vtk_every else None
 
     def run(self, state, n, end, h):
         """Steps n + 1 … (up to `end` at most) of h from state (step n): (the last converged state,
         steps done, the SimulationError of the step that failed or None, whether the last step
         done had its row written, the next h, the error of a step the controller must redo or
         None)."""
-        tm, vtk = self.integ.timing, self.vtk_every
+        tm, vtk, every = self.integ.timing, self.vtk_every, self.every
         count = min(self.BATCH_MAX, end - n, max(1, int(self.BATCH_S * tm.steps / tm.total)) if tm.total > 0
                     else self.FIRST)
-        if vtk:
-            count = min(count, vtk - n % vtk)
-        frame = bool(vtk) and (n + count) % vtk == 0
-        out = self.integ.steps(state, h, count, n + 1, self.every, frame, self.rows, self.points,
-                               self.control, self.states)
+        out = self.integ.steps(state, h, count, n + 1, every, False, self.rows, self.points,
+                               self.control, self.states, vtk)
         state, done, written, failed = out[:4]
         h, redo = out[4:] if self.control else (h, None)
-        self.rec.record_rows(self.rows[:written], self.states)
+        rows = self.rows[:written]
+        self.rec.record_rows(rows, self.states)
+        last = self.control is not None and done > 0 and state.t >= self.control[0] * (1 - 1e-12)
+        if vtk:
+            # the steps the rows are of: multiples of every or of vtk, and an error-controlled
+            # run's last step
+            steps = [k for k in range(n + 1, n + done + 1) if k % every == 0 or k % vtk == 0
+                     or (last and k == n + done)]
+            if len(steps) != written:
+                raise RuntimeError(f"the batch wrote {written} rows for {len(steps)} steps with rows")
+            m = self.integ.model.n
+            for k, row, q in zip(steps, rows, self.states):
+                if k % vtk == 0:
+                    self.rec.frame(row[0], q[:m], q[m:])
         n += done
-        at_frame = frame and done == count
-        if at_frame:
-            self.rec.frame(state.t, state.u, state.v)
-        last = self.control is not None and state.t >= self.control[0] * (1 - 1e-12)
-        return state, done, failed, done > 0 and (n % self.every == 0 or at_frame or last), h, redo
+        scheduled = done > 0 and (n % every == 0 or bool(vtk) and n % vtk == 0 or last)
+        return state, done, failed, scheduled, h, redo
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
@@ -215,9 +223,11 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
             """Step n done (its row written if scheduled): the checkpoint's state, the progress bar;
             at a signal, the row of this step (left out of the checkpoint). Whether to stop."""
             nonlocal at
+            # (the rows and frames so far are all of steps up to n: a batch's too, whose last
+            # step may have none)
+            at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0)
             if stop.signum and not scheduled:
                 rec.record(new.t, new.u, integ.energies(new), n, new.v)
-            at = (new, n, rec.rows, len(rec.vtk.frames) if rec.vtk else 0) if scheduled else (new, n) + at[2:]
             if scheduled:
                 checkpoint()
             if bar:

@@ -247,13 +247,16 @@ class Integrator:
         """Whether steps() can run several steps in compiled code (the compiled step)."""
         return self._stepper is not None
 
-    def steps(self, s, h, count, first, every, last_row, rows, points, control=None, states=None):
+    def steps(self, s, h, count, first, every, last_row, rows, points, control=None, states=None,
+              frame_every=0):
         """Up to `count` steps of h from s in compiled code (ancf.stepper.Stepper.steps), with the
-        output rows of steps first, first + 1, … that are multiples of `every` (and of the last,
-        with last_row) in `rows`; points: the output points' map (ancf.output.Recorder.point_map).
+        output rows of steps first, first + 1, … that are multiples of `every` or of
+        `frame_every` (and of the last, with last_row) in `rows`; points: the output points' map
+        (ancf.output.Recorder.point_map).
 
         control: StepControl.batch's, for error-controlled steps (h the first one's try; the
-        batch ends at its t_end). states: each row's u and v are put there too (for fields).
+        batch ends at its t_end). states: each row's u and v are put there too (for fields and
+        VTK frames).
 
         Returns (the last converged state, steps done, rows written, the SimulationError of the
         step that failed or None, and with control, the next step's h and the error of a step
@@ -269,7 +272,7 @@ class Integrator:
             work, count, s.t, h, first, every, last_row, rows, s.dissipated, s.damping_power, s.scale,
             self.am, self.af, self.gamma, self.beta, self.newton == "full", self.tol, self.max_iter,
             self._length, MAX_RATE, self.newton_share, self.newton_cap, *points, control=control,
-            states=states)
+            states=states, frame_every=frame_every)
         self._add_timing(before)
         tm = self.timing
         # (a step the controller redoes counts, as it does one step at a time)

@@ -1396,13 +1396,14 @@ cdef class Stepper:
               double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
               double length, double max_rate, double share, double cap,
               const int[::1] pptr, const int[::1] pcols, const double[::1] pvals, const double[::1] poffset,
-              control=None, double[:, ::1] states=None):
+              control=None, double[:, ::1] states=None, long frame_every=0):
         """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
         one after the other), the new states in work's two rows in turn, without Python between
         them: the small models' steps cost less than the Python around each.
 
-        A step whose number (first, first + 1, …) is a multiple of `every`, and the last one with
-        `last_row`, adds a row to `rows`: t, the output points' positions (P q + poffset, P in CSR
+        A step whose number (first, first + 1, …) is a multiple of `every` or of `frame_every`
+        (its VTK frames', made from its row's state), and the last one with `last_row`, adds a
+        row to `rows`: t, the output points' positions (P q + poffset, P in CSR
         as pptr, pcols, pvals), the energies (kinetic, strain, external, dissipated, total) and the bodies'
         centres of mass, as ancf.output.Recorder writes them; with `states`, that step's u and v
         (one row of 2N numbers a row of `rows`, for the fields). The dissipated energy, the damping
@@ -1468,7 +1469,8 @@ cdef class Stepper:
             dissipated = dissipated + 0.5 * hk * (power + power_new)
             power, scale = power_new, self.scale
             final = t >= t_stop
-            if (first + k) % every != 0 and not (last_row and k == count - 1) and not final:
+            if ((first + k) % every != 0 and not (frame_every > 0 and (first + k) % frame_every == 0)
+                    and not (last_row and k == count - 1) and not final):
                 continue
             if r >= rows.shape[0]:
                 raise ValueError("steps: more rows than `rows` holds")

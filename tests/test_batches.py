@@ -51,7 +51,10 @@ def assert_same_runs(a, b):
         # the points' positions are summed in another order (1e-12 m is the rows' last digit)
         np.testing.assert_allclose(ta[:, 1:], tb[:, 1:], rtol=1e-11, atol=1e-13, err_msg=name)
     assert (da / "plate.pvd").read_text() == (db / "plate.pvd").read_text()
-    assert sorted(p.name for p in (da / "vtk").iterdir()) == sorted(p.name for p in (db / "vtk").iterdir())
+    names = sorted(p.name for p in (da / "vtk").iterdir())
+    assert names == sorted(p.name for p in (db / "vtk").iterdir())
+    for name in names:          # (a batch's frames are made from its rows' states)
+        assert (da / "vtk" / name).read_bytes() == (db / "vtk" / name).read_bytes(), name
 
 
 def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch):
@@ -66,10 +69,10 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     a = both(loaded_plate(), tmp_path, monkeypatch)
     assert_same_runs(*a)
     summary, folder = a[0]
-    # 100 steps: the first 99 in batches, none past a frame (every 7th step), the last alone;
+    # 100 steps: the first 99 in batches, frames (every 7th step) inside them, the last alone;
     # rows every 3rd step, at the frames and at the end
-    assert sum(done for _, done in sizes) == 99 and max(done for _, done in sizes) > 4
-    assert not any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
+    assert sum(done for _, done in sizes) == 99 and max(done for _, done in sizes) > 7
+    assert any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
     steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
     assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
