@@ -198,7 +198,10 @@ class VTKSeries:
     def write(self, t, x, v=None, q=None):
         """A frame at time t of global coordinates x; v: the system velocities (for the
         "velocity" field); q: the system coordinates (for the bodies' block)."""
-        self._collect()
+        # (the writer's answers are read when a message goes: a poll costs as much as a send)
+        due = len(self._outbox) + 1 >= FRAMES_A_MESSAGE or time.perf_counter() - self._sent >= GROUP_S
+        if due:
+            self._collect()
         self._raise()
         names = [f"plate_{len(self.frames):05d}.vtu"]
         if q is not None and self.model.bodies:
@@ -221,7 +224,7 @@ class VTKSeries:
                 self._collect(wait=True)
         self._raise()                       # (the writer may have ended meanwhile)
         self._outbox.append(item)
-        if len(self._outbox) >= FRAMES_A_MESSAGE or time.perf_counter() - self._sent >= GROUP_S:
+        if due:
             self._send_or_raise()
 
     def _send(self):
