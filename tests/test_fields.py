@@ -397,9 +397,13 @@ def test_a_writer_error_that_cannot_travel_still_arrives(tmp_path, monkeypatch):
     def write(self, path, *args, **kw):
         raise _Odd("odd", "fault")
     monkeypatch.setattr(meshio.Mesh, "write", write)
-    series = VTKSeries(tmp_path, model)
-    series.write(0.0, model.x0)
-    with pytest.raises(RuntimeError, match="_Odd: odd fault"):
+    first_frame_fails(tmp_path, VTKSeries(tmp_path, model), RuntimeError, "_Odd: odd fault")
+
+
+def first_frame_fails(tmp_path, series, error, match):
+    """A series' first frame comes back with `error`, and plate.pvd lists no frame."""
+    series.write(0.0, series.model.x0)
+    with pytest.raises(error, match=match):
         series.flush()
     series.close()
     assert series.failed and "plate_00000" not in (tmp_path / "plate.pvd").read_text()
@@ -489,11 +493,7 @@ def test_a_writer_forked_first_says_why_it_cannot_write(tmp_path):
     # frame, as a writer's error does, and no frame is listed.
     model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
     series = VTKSeries(tmp_path, model, writer=ancf.workers.WriterProcess(), case="not a case")
-    series.write(0.0, model.x0)
-    with pytest.raises(AttributeError, match="str"):
-        series.flush()
-    series.close()
-    assert series.failed and "plate_00000" not in (tmp_path / "plate.pvd").read_text()
+    first_frame_fails(tmp_path, series, AttributeError, "str")
 
 
 def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended(tmp_path):
