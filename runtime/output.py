@@ -186,6 +186,8 @@ class VTKSeries:
         # collection as restore() leaves it)
         self._handover = None
         taken = writer.take() if writer is not None and case is not None and not self._in_line else None
+        if writer is not None and taken is None:
+            writer.close()                  # (in line, or without the case: not needed)
         if taken is not None:
             (self._conn, self._process), self._handover = taken, (case, per_element)
         elif not self._in_line:

@@ -496,7 +496,7 @@ def test_a_writer_forked_first_says_why_it_cannot_write(tmp_path):
     first_frame_fails(tmp_path, series, AttributeError, "str")
 
 
-def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended(tmp_path):
+def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended(tmp_path, monkeypatch):
     from ancf.output import Recorder
     from ancf.system import system_of
     case = parse_case(tomllib.loads(WRITER_CASE))
@@ -516,6 +516,12 @@ def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended
     writer = ancf.workers.WriterProcess()
     process = writer._process
     Recorder(tmp_path / "bare", model, [(0.4, 0.1)], vtk_every=0, writer=writer, case=case).close()
+    process.join(10)
+    assert not process.is_alive()
+    writer = ancf.workers.WriterProcess()     # a model whose frames are written in line
+    process = writer._process
+    monkeypatch.setattr(ancf.workers, "PROCESS_MAX_UNKNOWNS", 0)
+    VTKSeries(tmp_path / "in_line", model, writer=writer, case=case).close()
     process.join(10)
     assert not process.is_alive()
 
