@@ -1,5 +1,6 @@
 """The `ancf` command line (DESIGN.md section 5)."""
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -44,6 +45,11 @@ def _simulation(command):
         # then has the idle core while this one imports the rest and builds the model, and
         # neither fork is from a large process (whose pages the steps would then copy).
         from ancf.workers import FigureProcess, WriterProcess
+        if command == "run" and "numpy" not in sys.modules:
+            # BLAS runs on one thread in a run's steps (ancf.solvers.single_thread_blas): said
+            # before NumPy loads it, it needs no threadpoolctl scan of the libraries (15-30 ms)
+            for name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+                os.environ.setdefault(name, "1")
         figures = writer = None
         try:
             if command == "run":

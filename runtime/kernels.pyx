@@ -34,6 +34,12 @@ JOINT_ROWS, JOINT_ROW_GROUPS, JOINTS = (multibody_kernels.JOINT_ROWS, multibody_
 ORIENTATION_SIZES = multibody_kernels.ORIENTATION_SIZES
 OPERATIONS = {**plate_kernels.OPERATIONS, **multibody_kernels.OPERATIONS}
 
+# Elements from which a batch's loop runs on threads (forces or energies, and tangents; the
+# compiled step takes the same through its layout): a parallel region that waits for a thread
+# the system has not scheduled costs more than a small batch's whole loop (the loaded plate's
+# 12 element forces: 0.03 ms, but 8-16 ms a call while another process had the second core).
+PARALLEL_FORCES, PARALLEL_TANGENTS = 128, 16
+
 
 cdef void* _kernel(module, str name, str signature) except NULL:
     return PyCapsule_GetPointer(getattr(module, name), signature.encode())
@@ -88,11 +94,19 @@ cdef class PlateKernels:
         cdef element_fn element = self.element
         if ne == 0:
             return 0
-        for m in prange(ne, nogil=True, schedule="static"):
-            element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
-                    U + m if mode == 0 else NULL,
-                    Q + 48 * m if mode != 0 else NULL,
-                    K + 2304 * m if mode == 2 else NULL)
+        if ne >= (PARALLEL_TANGENTS if mode == 2 else PARALLEL_FORCES):
+            for m in prange(ne, nogil=True, schedule="static"):
+                element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
+                        U + m if mode == 0 else NULL,
+                        Q + 48 * m if mode != 0 else NULL,
+                        K + 2304 * m if mode == 2 else NULL)
+        else:
+            with nogil:
+                for m in range(ne):
+                    element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
+                            U + m if mode == 0 else NULL,
+                            Q + 48 * m if mode != 0 else NULL,
+                            K + 2304 * m if mode == 2 else NULL)
         return 0
 
     def element_energy(self, const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,

@@ -200,6 +200,7 @@ class PlateModel:
         storage (`storage`: dense | banded | sparse, default chosen by size)."""
         import os
 
+        from ancf import kernels
         from ancf.assembly import StorageMap
         from ancf.generated import plate_kernels
         from ancf.solvers import DirectSolver
@@ -219,7 +220,8 @@ class PlateModel:
                 # and their reference values: the nodes' frames, to turn a reused matrix with them
                 "node_vectors": np.ascontiguousarray(self.reduced.reshape(-1, 4, 3)[:, :, 0]),
                 "node_x0": np.ascontiguousarray(self.x0.reshape(-1, NODAL)),
-                "threads": int(threads or os.environ.get("OMP_NUM_THREADS") or os.cpu_count() or 1)}
+                "threads": int(threads or os.environ.get("OMP_NUM_THREADS") or os.cpu_count() or 1),
+                "parallel_min": kernels.PARALLEL_FORCES, "parallel_tangents": kernels.PARALLEL_TANGENTS}
 
     def newton_rule(self):
         """Gauss tables of modified Newton's matrix: 4 × 4 points where the residual has more.

@@ -179,6 +179,21 @@ def test_batches_reproduce_single_elements(element):
     assert np.array_equal(Q[5], Q5[0]) and np.array_equal(K[5], K5[0])
 
 
+def test_batches_on_threads_and_on_one_reproduce_single_elements(element):
+    # From kernels.PARALLEL_TANGENTS (tangents) and PARALLEL_FORCES elements (forces,
+    # energies) a batch runs on threads, below on one: the same numbers either way.
+    n = max(k.PARALLEL_FORCES, k.PARALLEL_TANGENTS) + 3
+    e = perturbed(n)
+    Q, K = element.force_tangent(e)
+    F, U = element.force(e), element.energy(e)
+    for i in (0, n // 2, n - 1):
+        Qi, Ki = element.force_tangent(e[i])
+        assert np.array_equal(Q[i], Qi[0]) and np.array_equal(K[i], Ki[0])
+        assert np.array_equal(F[i], element.force(e[i])[0]) and U[i] == element.energy(e[i])[0]
+    small = k.PARALLEL_TANGENTS - 1         # (tangents on one thread, forces too)
+    assert np.array_equal(element.force_tangent(e[:small])[1], K[:small])
+
+
 def test_gauss_rule_is_configurable_and_exact_for_the_mass():
     # A 3×3 and a 5×5 rule agree on the polynomial energy of a flat stretched plate.
     e = flat() * 1.01
