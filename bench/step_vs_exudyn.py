@@ -103,7 +103,7 @@ def main():
     ancf_wall(2, 1, 2)                       # (imports, the kernels' first calls)
     print(f"dt = {DT * 1e3:g} ms, rho_inf = {RHO_INF}, a step = (wall of {k2} steps - wall of {k1}) / {k2 - k1}\n")
     print("| mesh | ancf unknowns | ancf step (ms) | ancf iterations/step | Exudyn coordinates | Exudyn step (ms) "
-          "| Exudyn / ancf | tip z after K2 steps: ancf, Exudyn (m) |")
+          f"| Exudyn / ancf | tip z after {k2} steps: ancf, Exudyn (m) |")
     print("|---|---|---|---|---|---|---|---|")
     for n1, n2 in meshes:
         a, (it1, _), (it2, za) = per_step(ancf_wall, (n1, n2), k1, k2)

@@ -122,6 +122,7 @@ class Batches:
         self.rows = np.empty((self.BATCH_MAX, rec.row_width))
         # the rows' states, for the fields and the frames (made in Python, row by row)
         self.states = np.empty((self.BATCH_MAX, 2 * integ.model.n)) if rec.fields or vtk_every else None
+        self.row_steps = np.empty(self.BATCH_MAX, dtype=np.int_)      # the rows' step numbers
 
     def run(self, state, n, end, h):
         """Steps n + 1 … (up to `end` at most) of h from state (step n): (the last converged state,
@@ -131,27 +132,19 @@ class Batches:
         tm, vtk, every = self.integ.timing, self.vtk_every, self.every
         count = min(self.BATCH_MAX, end - n, max(1, int(self.BATCH_S * tm.steps / tm.total)) if tm.total > 0
                     else self.FIRST)
-        out = self.integ.steps(state, h, count, n + 1, every, False, self.rows, self.points,
-                               self.control, self.states, vtk)
+        out = self.integ.steps(state, h, count, n + 1, every, self.rows, self.points, self.control,
+                               self.states, vtk, self.row_steps)
         state, done, written, failed = out[:4]
         h, redo = out[4:] if self.control else (h, None)
-        rows = self.rows[:written]
+        rows, steps = self.rows[:written], self.row_steps[:written]
         self.rec.record_rows(rows, self.states)
-        last = self.control is not None and done > 0 and state.t >= self.control[0] * (1 - 1e-12)
         if vtk:
-            # the steps the rows are of: multiples of every or of vtk, and an error-controlled
-            # run's last step
-            steps = [k for k in range(n + 1, n + done + 1) if k % every == 0 or k % vtk == 0
-                     or (last and k == n + done)]
-            if len(steps) != written:
-                raise RuntimeError(f"the batch wrote {written} rows for {len(steps)} steps with rows")
             m = self.integ.model.n
             for k, row, q in zip(steps, rows, self.states):
                 if k % vtk == 0:
                     self.rec.frame(row[0], q[:m], q[m:])
         n += done
-        scheduled = done > 0 and (n % every == 0 or bool(vtk) and n % vtk == 0 or last)
-        return state, done, failed, scheduled, h, redo
+        return state, done, failed, bool(written) and steps[-1] == n, h, redo
 
 
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,

@@ -247,16 +247,15 @@ class Integrator:
         """Whether steps() can run several steps in compiled code (the compiled step)."""
         return self._stepper is not None
 
-    def steps(self, s, h, count, first, every, last_row, rows, points, control=None, states=None,
-              frame_every=0):
+    def steps(self, s, h, count, first, every, rows, points, control=None, states=None,
+              frame_every=0, row_steps=None):
         """Up to `count` steps of h from s in compiled code (ancf.stepper.Stepper.steps), with the
         output rows of steps first, first + 1, … that are multiples of `every` or of
-        `frame_every` (and of the last, with last_row) in `rows`; points: the output points' map
-        (ancf.output.Recorder.point_map).
+        `frame_every` in `rows`; points: the output points' map (ancf.output.Recorder.point_map).
 
         control: StepControl.batch's, for error-controlled steps (h the first one's try; the
         batch ends at its t_end). states: each row's u and v are put there too (for fields and
-        VTK frames).
+        VTK frames); row_steps: each row's step number.
 
         Returns (the last converged state, steps done, rows written, the SimulationError of the
         step that failed or None, and with control, the next step's h and the error of a step
@@ -269,10 +268,10 @@ class Integrator:
         work = np.empty((2, 4 * n + m))
         work[0] = np.concatenate((s.u, s.v, s.acc, s.a, s.lam))
         done, outcome, cur, written, t, dissipated, power, scale, iterations, it, h, error = st.steps(
-            work, count, s.t, h, first, every, last_row, rows, s.dissipated, s.damping_power, s.scale,
+            work, count, s.t, h, first, every, rows, s.dissipated, s.damping_power, s.scale,
             self.am, self.af, self.gamma, self.beta, self.newton == "full", self.tol, self.max_iter,
             self._length, MAX_RATE, self.newton_share, self.newton_cap, *points, control=control,
-            states=states, frame_every=frame_every)
+            states=states, frame_every=frame_every, row_steps=row_steps)
         self._add_timing(before)
         tm = self.timing
         # (a step the controller redoes counts, as it does one step at a time)

@@ -9,6 +9,7 @@ any build of them (the tests build one with other derivation options).
 """
 from cpython.pycapsule cimport PyCapsule_GetPointer
 from cython.parallel cimport prange
+from openmp cimport omp_get_max_threads
 
 from ancf import abi
 from ancf.generated import multibody_kernels, plate_kernels
@@ -94,19 +95,14 @@ cdef class PlateKernels:
         cdef element_fn element = self.element
         if ne == 0:
             return 0
+        cdef int threads = 1
         if ne >= (PARALLEL_TANGENTS if mode == 2 else PARALLEL_FORCES):
-            for m in prange(ne, nogil=True, schedule="static"):
-                element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
-                        U + m if mode == 0 else NULL,
-                        Q + 48 * m if mode != 0 else NULL,
-                        K + 2304 * m if mode == 2 else NULL)
-        else:
-            with nogil:
-                for m in range(ne):
-                    element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
-                            U + m if mode == 0 else NULL,
-                            Q + 48 * m if mode != 0 else NULL,
-                            K + 2304 * m if mode == 2 else NULL)
+            threads = omp_get_max_threads()
+        for m in prange(ne, nogil=True, schedule="static", num_threads=threads):
+            element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
+                    U + m if mode == 0 else NULL,
+                    Q + 48 * m if mode != 0 else NULL,
+                    K + 2304 * m if mode == 2 else NULL)
         return 0
 
     def element_energy(self, const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,

@@ -290,10 +290,8 @@ class VTKSeries:
                     self._conn = None
                     return
                 frames = self._pending.popleft()
-                if not isinstance(answer, list) or len(answer) != len(frames):
-                    answer = [answer if isinstance(answer, tuple) and answer[0] == "error" else
-                              ("error", RuntimeError(f"the VTK writer's answer is not one: {answer!r:.80}"))
-                              ] * len(frames)
+                if not isinstance(answer, list):    # (the unreadable answer's error: each frame's)
+                    answer = [answer] * len(frames)
                 for (t, names), one in zip(frames, answer):
                     if one[0] == "done":    # (the collection lists only frames written)
                         self._rows += _collection_rows(t, names)

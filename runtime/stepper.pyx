@@ -1392,21 +1392,21 @@ cdef class Stepper:
             raise err
 
     def steps(self, double[:, ::1] work, int count, double t, double h, long first, long every,
-              bint last_row, double[:, ::1] rows, double dissipated, double power, double scale,
+              double[:, ::1] rows, double dissipated, double power, double scale,
               double am, double af, double gamma, double beta, bint full, double tol, int max_iter,
               double length, double max_rate, double share, double cap,
               const int[::1] pptr, const int[::1] pcols, const double[::1] pvals, const double[::1] poffset,
-              control=None, double[:, ::1] states=None, long frame_every=0):
+              control=None, double[:, ::1] states=None, long frame_every=0, long[::1] row_steps=None):
         """Up to `count` steps of h (step() each) from t and the state in work[0] (u, v, acc, a, λ
         one after the other), the new states in work's two rows in turn, without Python between
         them: the small models' steps cost less than the Python around each.
 
         A step whose number (first, first + 1, …) is a multiple of `every` or of `frame_every`
-        (its VTK frames', made from its row's state), and the last one with `last_row`, adds a
-        row to `rows`: t, the output points' positions (P q + poffset, P in CSR
+        (its VTK frames', made from its row's state) adds a row to `rows`: t, the output points' positions (P q + poffset, P in CSR
         as pptr, pcols, pvals), the energies (kinetic, strain, external, dissipated, total) and the bodies'
         centres of mass, as ancf.output.Recorder writes them; with `states`, that step's u and v
-        (one row of 2N numbers a row of `rows`, for the fields). The dissipated energy, the damping
+        (one row of 2N numbers a row of `rows`, for the fields); with `row_steps`, its number.
+        The dissipated energy, the damping
         power and the force scale are carried from step to step as ancf.dynamic does.
 
         control = (t_end, accept, positions, weight, redo): error-controlled steps of
@@ -1435,6 +1435,8 @@ cdef class Stepper:
             raise ValueError("steps: the rows or the point map do not match the model")
         if states is not None and (states.shape[0] < rows.shape[0] or states.shape[1] != 2 * N):
             raise ValueError(f"steps: states must be ({rows.shape[0]}, {2 * N}) at least")
+        if row_steps is not None and row_steps.shape[0] < rows.shape[0]:
+            raise ValueError(f"steps: row_steps must hold {rows.shape[0]} numbers at least")
         if controlled:
             t_end, accept, positions, weight, redo = control
             t_stop = t_end * (1 - 1e-12)
@@ -1470,7 +1472,7 @@ cdef class Stepper:
             power, scale = power_new, self.scale
             final = t >= t_stop
             if ((first + k) % every != 0 and not (frame_every > 0 and (first + k) % frame_every == 0)
-                    and not (last_row and k == count - 1) and not final):
+                    and not final):
                 continue
             if r >= rows.shape[0]:
                 raise ValueError("steps: more rows than `rows` holds")
@@ -1490,6 +1492,8 @@ cdef class Stepper:
                     row[c + 5 + 3 * b + i] = q[self.bstart[b] + i]
             if states is not None:
                 memcpy(&states[r, 0], q, 2 * N * sizeof(double))    # (u and v, one after the other)
+            if row_steps is not None:
+                row_steps[r] = first + k
             r += 1
         return done, status, cur, r, t, dissipated, power, scale, iterations, self.last_iterations, h, error
 

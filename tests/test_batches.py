@@ -94,7 +94,7 @@ def test_a_batch_refuses_buffers_of_another_model():
     s = integ.initial_state()
     rows = np.empty((4, 3))
     with pytest.raises(ValueError, match="rows or the point map"):
-        integ.steps(s, 2e-3, 2, 1, 1, False, rows, (np.zeros(4, dtype=np.intc), np.zeros(0, dtype=np.intc),
+        integ.steps(s, 2e-3, 2, 1, 1, rows, (np.zeros(4, dtype=np.intc), np.zeros(0, dtype=np.intc),
                                                     np.zeros(0), np.zeros(3)))
     assert integ.timing.steps == 0
 

@@ -190,8 +190,8 @@ def at_each_step(monkeypatch, action):
         action(s, h)
         return real(self, s, h, depth, failed)
 
-    def steps(self, s, h, count, first, every, last_row, rows, points, control=None, states=None,
-              frame_every=0):
+    def steps(self, s, h, count, first, every, rows, points, control=None, states=None,
+              frame_every=0, row_steps=None):
         done = written = 0
         failed = redo = None
         for k in range(count):
@@ -202,8 +202,9 @@ def at_each_step(monkeypatch, action):
             except SimulationError as err:
                 failed = err
                 break
-            out = real_steps(self, s, h, 1, first + k, every, last_row and k == count - 1, rows[written:],
-                             points, control, None if states is None else states[written:], frame_every)
+            out = real_steps(self, s, h, 1, first + k, every, rows[written:], points, control,
+                             None if states is None else states[written:], frame_every,
+                             None if row_steps is None else row_steps[written:])
             s, d, w, failed = out[:4]
             if control is not None:
                 h, redo = out[4:]
