@@ -9,7 +9,6 @@ any build of them (the tests build one with other derivation options).
 """
 from cpython.pycapsule cimport PyCapsule_GetPointer
 from cython.parallel cimport prange
-from openmp cimport omp_get_max_threads
 
 from ancf import abi
 from ancf.generated import multibody_kernels, plate_kernels
@@ -40,6 +39,15 @@ OPERATIONS = {**plate_kernels.OPERATIONS, **multibody_kernels.OPERATIONS}
 # the system has not scheduled costs more than a small batch's whole loop (the loaded plate's
 # 12 element forces: 0.03 ms, but 8-16 ms a call while another process had the second core).
 PARALLEL_FORCES, PARALLEL_TANGENTS = 128, 16
+
+
+cdef inline void _element_at(element_fn element, const double* e, const double* A, const double* wA, int n1,
+                             const double* B, const double* wB, int n2, const double* P, int mode,
+                             double* U, double* Q, double* K, Py_ssize_t m) noexcept nogil:
+    """Element m of a batch: e, U, Q and K are the batch's (mode 0: energies, 1: forces, 2: both
+    and tangents)."""
+    element(e + 48 * m, A, wA, n1, B, wB, n2, P, mode, U + m if mode == 0 else NULL,
+            Q + 48 * m if mode != 0 else NULL, K + 2304 * m if mode == 2 else NULL)
 
 
 cdef void* _kernel(module, str name, str signature) except NULL:
@@ -95,14 +103,17 @@ cdef class PlateKernels:
         cdef element_fn element = self.element
         if ne == 0:
             return 0
-        cdef int threads = 1
+        cdef const double* ep = &e[0, 0]
+        cdef const double* Ap = &A[0, 0, 0]
+        cdef const double* Bp = &B[0, 0, 0]
+        # (two loops: a parallel region of one thread still cost a batch of one element 1.5 µs)
         if ne >= (PARALLEL_TANGENTS if mode == 2 else PARALLEL_FORCES):
-            threads = omp_get_max_threads()
-        for m in prange(ne, nogil=True, schedule="static", num_threads=threads):
-            element(&e[m, 0], &A[0, 0, 0], &wA[0], n1, &B[0, 0, 0], &wB[0], n2, &P[0], mode,
-                    U + m if mode == 0 else NULL,
-                    Q + 48 * m if mode != 0 else NULL,
-                    K + 2304 * m if mode == 2 else NULL)
+            for m in prange(ne, nogil=True, schedule="static"):
+                _element_at(element, ep, Ap, &wA[0], n1, Bp, &wB[0], n2, &P[0], mode, U, Q, K, m)
+        else:
+            with nogil:
+                for m in range(ne):
+                    _element_at(element, ep, Ap, &wA[0], n1, Bp, &wB[0], n2, &P[0], mode, U, Q, K, m)
         return 0
 
     def element_energy(self, const double[:, ::1] e, const double[:, :, ::1] A, const double[::1] wA,
