@@ -25,7 +25,6 @@ import tomllib
 
 # The allowed values of each concept, from the module that implements it.
 from ancf.damping import DAMPING_MODELS, DAMPING_PARAMS
-from ancf.dynamic import METHODS, NEWTON
 from ancf.element import MAX_GAUSS
 from ancf.mesh import EDGES
 from ancf.model import BOUNDARY_TYPES
@@ -34,9 +33,19 @@ from ancf.multibody import JOINTS, ORIENTATIONS
 __all__ = [
     "CaseError", "Case", "Plate", "Material", "Mesh", "Boundary", "EdgeLoad", "PointLoad",
     "PressureLoad", "Body", "Damping", "Solver", "Modes", "Output", "Sweep",
-    "EDGES", "BOUNDARY_TYPES", "JOINTS", "ORIENTATIONS", "DAMPING_MODELS", "METHODS", "NEWTON", "MODES_ABOUT",
+    "EDGES", "BOUNDARY_TYPES", "JOINTS", "ORIENTATIONS", "DAMPING_MODELS", "METHODS", "NEWTON",  # noqa: F822 (__getattr__)
+    "MODES_ABOUT",
     "DEFAULT_GRAVITY", "SAMPLES", "load_case", "parse_case", "parse_sweep", "read_case_data", "bundled_cases",
 ]
+
+
+def __getattr__(name):
+    """METHODS and NEWTON, ancf.dynamic's (imported when asked for: see _solver)."""
+    if name in ("METHODS", "NEWTON"):
+        from ancf import dynamic
+        return getattr(dynamic, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -607,6 +616,9 @@ TIME_TOL_RANGE = (1e-12, 1e-2)
 
 
 def _solver(data) -> Solver:
+    # (the integrator's vocabulary, imported here: ancf.dynamic brings SciPy's linear algebra,
+    # which reading a case does not need; the VTK writer process builds its model from one)
+    from ancf.dynamic import METHODS, NEWTON
     if data is None:
         return Solver()
     d = Solver()

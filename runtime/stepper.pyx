@@ -213,11 +213,19 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
     return 0
 
 
-# The band factor's triangular solves, a column at a time (U(i, j) at U[i + j·ld]), in either
-# precision. LAPACK's ?tbsv calls a BLAS dot or axpy per column (on a band of a few dozen that
-# call cost more than its arithmetic: a tenth of the strip's run under perf), and OpenBLAS's
-# sgemv and strsv by blocks of 64 columns swept a wide factor at a third of this rate
-# (bench/README.md). Sixteen partial sums make the dot products vector instructions.
+# The band factor's triangular solves (U(i, j) at U[i + j·ld]), in either precision. LAPACK's
+# ?tbsv calls a BLAS dot or axpy per column (on a band of a few dozen that call cost more than
+# its arithmetic: a tenth of the strip's run under perf), and OpenBLAS's sgemv and strsv by
+# blocks of 64 columns swept a wide factor at a third of this rate (bench/README.md). Going
+# forward, sixteen partial sums make each column's dot product vector instructions (four
+# columns at once, sharing each x[i], compiled to spills and shuffles: slower). Going back,
+# four columns at a time: each x[i] is loaded and stored once for the four. The rows a block
+# reads above its later columns' bands are the factor's zero pad (at least SOLVE_BLOCK − 1
+# rows: NARROW_BLOCK − 1 or BLOCK − 1); a band narrower than the block goes a column at a time.
+cdef enum:
+    SOLVE_BLOCK = 4
+
+
 cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
     """x = U⁻ᵀ x."""
     cdef Py_ssize_t i, j, i0, l
@@ -248,16 +256,37 @@ cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) 
 
 cdef void _backward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
     """x = U⁻¹ x."""
-    cdef Py_ssize_t i, j, i0
-    cdef const real* col
-    cdef real c
-    for j in range(n - 1, -1, -1):
-        col = &U[j * ld]
-        i0 = j - kd if j > kd else 0
-        c = x[j] / col[j]
-        x[j] = c
-        for i in range(i0, j):
-            x[i] = x[i] - col[i] * c
+    cdef Py_ssize_t i, j = n - 1, i0
+    cdef const real* c0
+    cdef const real* c1
+    cdef const real* c2
+    cdef const real* c3
+    cdef real t0, t1, t2, t3
+    if kd >= SOLVE_BLOCK - 1:
+        while j >= SOLVE_BLOCK - 1:     # columns j − 3 … j
+            c3 = &U[j * ld]
+            c2 = c3 - ld
+            c1 = c2 - ld
+            c0 = c1 - ld
+            t3 = x[j] / c3[j]
+            x[j] = t3
+            t2 = (x[j - 1] - c3[j - 1] * t3) / c2[j - 1]
+            x[j - 1] = t2
+            t1 = (x[j - 2] - c3[j - 2] * t3 - c2[j - 2] * t2) / c1[j - 2]
+            x[j - 2] = t1
+            t0 = (x[j - 3] - c3[j - 3] * t3 - c2[j - 3] * t2 - c1[j - 3] * t1) / c0[j - 3]
+            x[j - 3] = t0
+            i0 = max(j - 3 - kd, 0)
+            for i in range(i0, j - 3):
+                x[i] = x[i] - ((c0[i] * t0 + c1[i] * t1) + (c2[i] * t2 + c3[i] * t3))
+            j = j - SOLVE_BLOCK
+    while j >= 0:
+        c0 = &U[j * ld]
+        t0 = x[j] / c0[j]
+        x[j] = t0
+        for i in range(max(j - kd, 0), j):
+            x[i] = x[i] - c0[i] * t0
+        j = j - 1
 
 
 cdef void* _kernel(capsule, str signature) except NULL:
