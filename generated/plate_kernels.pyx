@@ -1,7 +1,7 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 # generated — do not edit. Change derive/ or templates/ and run `ancf generate`.
 # template: plate_kernels.pyx.jinja
-# inputs: sha256 8a9e030501d07a740392d846b98bd8fd277a56b6230c730b5483b768e9ad6cd6
+# inputs: sha256 e39d04f88e821e943c640bc5b358edfb6df67c4396ed4db0933938aae6aab700
 # operations: energy_density=95, energy_gradient=431, energy_hessian=2259, strain_curvature=64, hermite=53, rigidities=15, mass16=70, load16=13
 
 """ANCF thin-plate kernels (Yoo et al. 2004).
@@ -2196,10 +2196,10 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -2213,7 +2213,7 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -2237,21 +2237,25 @@ cdef void _element_any(const double* e, const double* A, const double* wA, int n
                 s = A[(o * n1 + g1) * 4 + i]
                 for g2 in range(n2):
                     Ax[r * 100 + g1 * n2 + g2] = s
+                    Bx[r * 100 + g1 * n2 + g2] = B[(o * n2 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(n2):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * n2 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(n1):
-                    for g2 in range(n2):
-                        Tx[r * 100 + g1 * n2 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -2395,10 +2399,10 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -2412,7 +2416,7 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -2436,21 +2440,25 @@ cdef void _element_5x5(const double* e, const double* A, const double* wA, const
                 s = A[(o * 5 + g1) * 4 + i]
                 for g2 in range(5):
                     Ax[r * 100 + g1 * 5 + g2] = s
+                    Bx[r * 100 + g1 * 5 + g2] = B[(o * 5 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(5):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 5 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(5):
-                    for g2 in range(5):
-                        Tx[r * 100 + g1 * 5 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -2594,10 +2602,10 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -2611,7 +2619,7 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -2635,21 +2643,25 @@ cdef void _element_4x4(const double* e, const double* A, const double* wA, const
                 s = A[(o * 4 + g1) * 4 + i]
                 for g2 in range(4):
                     Ax[r * 100 + g1 * 4 + g2] = s
+                    Bx[r * 100 + g1 * 4 + g2] = B[(o * 4 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(4):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 4 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(4):
-                    for g2 in range(4):
-                        Tx[r * 100 + g1 * 4 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -2793,10 +2805,10 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -2810,7 +2822,7 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -2834,21 +2846,25 @@ cdef void _element_2x2(const double* e, const double* A, const double* wA, const
                 s = A[(o * 2 + g1) * 4 + i]
                 for g2 in range(2):
                     Ax[r * 100 + g1 * 2 + g2] = s
+                    Bx[r * 100 + g1 * 2 + g2] = B[(o * 2 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(2):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 2 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(2):
-                    for g2 in range(2):
-                        Tx[r * 100 + g1 * 2 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -2992,10 +3008,10 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -3009,7 +3025,7 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -3033,21 +3049,25 @@ cdef void _element_3x3(const double* e, const double* A, const double* wA, const
                 s = A[(o * 3 + g1) * 4 + i]
                 for g2 in range(3):
                     Ax[r * 100 + g1 * 3 + g2] = s
+                    Bx[r * 100 + g1 * 3 + g2] = B[(o * 3 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(3):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 3 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(3):
-                    for g2 in range(3):
-                        Tx[r * 100 + g1 * 3 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -3191,10 +3211,10 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -3208,7 +3228,7 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -3232,21 +3252,25 @@ cdef void _element_6x6(const double* e, const double* A, const double* wA, const
                 s = A[(o * 6 + g1) * 4 + i]
                 for g2 in range(6):
                     Ax[r * 100 + g1 * 6 + g2] = s
+                    Bx[r * 100 + g1 * 6 + g2] = B[(o * 6 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(6):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 6 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(6):
-                    for g2 in range(6):
-                        Tx[r * 100 + g1 * 6 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -3390,10 +3414,10 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -3407,7 +3431,7 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -3431,21 +3455,25 @@ cdef void _element_7x7(const double* e, const double* A, const double* wA, const
                 s = A[(o * 7 + g1) * 4 + i]
                 for g2 in range(7):
                     Ax[r * 100 + g1 * 7 + g2] = s
+                    Bx[r * 100 + g1 * 7 + g2] = B[(o * 7 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(7):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 7 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(7):
-                    for g2 in range(7):
-                        Tx[r * 100 + g1 * 7 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -3589,10 +3617,10 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -3606,7 +3634,7 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -3630,21 +3658,25 @@ cdef void _element_8x8(const double* e, const double* A, const double* wA, const
                 s = A[(o * 8 + g1) * 4 + i]
                 for g2 in range(8):
                     Ax[r * 100 + g1 * 8 + g2] = s
+                    Bx[r * 100 + g1 * 8 + g2] = B[(o * 8 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(8):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 8 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(8):
-                    for g2 in range(8):
-                        Tx[r * 100 + g1 * 8 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -3788,10 +3820,10 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -3805,7 +3837,7 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -3829,21 +3861,25 @@ cdef void _element_9x9(const double* e, const double* A, const double* wA, const
                 s = A[(o * 9 + g1) * 4 + i]
                 for g2 in range(9):
                     Ax[r * 100 + g1 * 9 + g2] = s
+                    Bx[r * 100 + g1 * 9 + g2] = B[(o * 9 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(9):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 9 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(9):
-                    for g2 in range(9):
-                        Tx[r * 100 + g1 * 9 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
@@ -3987,10 +4023,10 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
     # with the last point to whole batches of 4, weight 0), so that gathering q,
     # evaluating ∂W and scattering w ∂W are each one loop along a row, which the compiler
     # puts on vector lanes; the _lanes kernels take 4 points of these rows at a time.
-    cdef double T[360]     # [o2][i][c][g2]: e contracted along p2
     cdef double S[360]     # [o2][i][c][g2]: point forces contracted along p1
     cdef double Ax[1200]       # [o1][i][point]: A[o1][g1][i]
-    cdef double Tx[3600]       # [o2][i][c][point]: T[o2][i][c][g2]
+    cdef double Bx[1200]       # [o2][j][point]: B[o2][g2][j]
+    cdef double Tx[3600]       # [o2][i][c][point]: Σ_j B[o2][g2][j] e[4i + j][c], e along p2
     cdef double qa[1500]       # [slot][point]: q
     cdef double ga[1500]       # [slot][point]: ∂W, then w ∂W
     cdef double Wa[100]
@@ -4004,7 +4040,7 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
     cdef double N[80]      # [d][k]: B = N ⊗ I3 at the current point
     cdef double HB[480]    # [d][pair][l], pairs (c, cc) with c <= cc
     cdef double Kl[1536]   # [k][pair][l]: tangent with the shape index l innermost
-    cdef double w, s
+    cdef double w, s, e0, e1, e2, e3
     cdef double h0, h1, h2, h3, h4  # HB's values, shared by a block of rows k
     cdef int o, i, j, c, g1, g2, d, k, l, idx
     npad = (npts + 3) // 4 * 4
@@ -4028,21 +4064,25 @@ cdef void _element_10x10(const double* e, const double* A, const double* wA, con
                 s = A[(o * 10 + g1) * 4 + i]
                 for g2 in range(10):
                     Ax[r * 100 + g1 * 10 + g2] = s
+                    Bx[r * 100 + g1 * 10 + g2] = B[(o * 10 + g2) * 4 + i]
             for pt in range(npts, npad):
                 Ax[r * 100 + pt] = Ax[r * 100 + npts - 1]
+                Bx[r * 100 + pt] = Bx[r * 100 + npts - 1]
+    # e contracted along p2 at every point, a row at a time (contracted at the n2 points of a
+    # side and then copied along p1, a fifth of the force's time went in scalar stores)
+    for o in range(3):
+        for i in range(4):
             for c in range(3):
                 r = (o * 4 + i) * 3 + c
-                for g2 in range(10):
-                    s = 0.0
-                    for j in range(4):
-                        s = s + B[(o * 10 + g2) * 4 + j] * e[(4 * i + j) * 3 + c]
-                    T[r * 10 + g2] = s
-                for g1 in range(10):
-                    for g2 in range(10):
-                        Tx[r * 100 + g1 * 10 + g2] = T[r * 10 + g2]
-                for pt in range(npts, npad):
-                    Tx[r * 100 + pt] = Tx[r * 100 + npts - 1]
-    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] T[o2][i][c][g2].
+                e0 = e[(4 * i) * 3 + c]
+                e1 = e[(4 * i + 1) * 3 + c]
+                e2 = e[(4 * i + 2) * 3 + c]
+                e3 = e[(4 * i + 3) * 3 + c]
+                for pt in range(npad):
+                    Tx[r * 100 + pt] = (Bx[400 * o + pt] * e0 + Bx[400 * o + 100 + pt] * e1
+                                                 + Bx[400 * o + 200 + pt] * e2
+                                                 + Bx[400 * o + 300 + pt] * e3)
+    # q at all points: slot 3·v + c of local vector v = (o1, o2) is Σ_i A[o1][g1][i] Tx[o2][i][c][point].
     for c in range(3):
         for pt in range(npad):
             qa[(0 + c) * 100 + pt] = (Ax[400 + pt] * Tx[(0 + c) * 100 + pt] + Ax[500 + pt] * Tx[(3 + c) * 100 + pt] + Ax[600 + pt] * Tx[(6 + c) * 100 + pt] + Ax[700 + pt] * Tx[(9 + c) * 100 + pt])
