@@ -85,7 +85,12 @@ def _collection_rows(t, names):
             n in enumerate(names)]
 
 
-FRAMES_AHEAD = 16      # frames handed to the writer process and not yet written, at most
+# Frames handed to the writer process and not yet written, at most. A compiled batch's frames
+# come at its end, all at once (the loaded plate: up to 26): with 16, the run waited twice a
+# batch for the writer to catch up (45 ms of its 0.22 s; bench/README.md, twelfth session).
+# What is in flight is bounded in bytes too: this process holds the next message's frames
+# (FRAMES_A_MESSAGE) and the pipe's buffer the rest, until the writer reads them.
+FRAMES_AHEAD = 64
 # Frames that come within GROUP_S of the last message to the writer wait to go with the next
 # (at most FRAMES_A_MESSAGE in one): each message wakes the writer on the other core, and cost
 # the run 0.25 ms of its own (the loaded plate: 101 frames, 4 ms apart).

@@ -66,6 +66,7 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
         sizes.append((n, out[1]))
         return out
     monkeypatch.setattr(Batches, "run", spy)
+    monkeypatch.setattr(Batches, "BATCH_S", 60.0)   # (batches as long as the frames let them be)
     a = both(loaded_plate(), tmp_path, monkeypatch)
     assert_same_runs(*a)
     summary, folder = a[0]
@@ -73,6 +74,9 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     # rows every 3rd step, at the frames and at the end
     assert sum(done for _, done in sizes) == 99 and max(done for _, done in sizes) > 7
     assert any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
+    # at most one message of frames a batch, which the writer writes while the next one steps
+    assert [done for _, done in sizes] == [1, 56, 42]
+    assert max(sum((n + k) % 7 == 0 for k in range(1, done + 1)) for n, done in sizes) == Batches.FRAMES
     steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
     assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7

@@ -5,6 +5,7 @@ import os
 import shutil
 import signal
 import threading
+import time
 from pathlib import Path
 
 import meshio
@@ -466,6 +467,35 @@ def test_frames_that_come_together_go_to_the_writer_together(tmp_path, monkeypat
     series.close()
     assert sends == [1, ancf.output.FRAMES_A_MESSAGE, 9 - ancf.output.FRAMES_A_MESSAGE]
     assert (tmp_path / "plate.pvd").read_text().count("<DataSet") == 10 and not series.failed
+
+
+def test_a_batch_of_frames_goes_to_a_busy_writer_without_waiting_for_it(tmp_path, monkeypatch):
+    # A compiled batch's frames come at its end, all at once: the run hands them to the writer
+    # and goes on stepping while it writes them (up to FRAMES_AHEAD; with 16, the loaded plate
+    # waited twice a batch). Here the writer is held at its first frame (for 3 s at most)
+    # while 40 more come, and writes all of them once let go.
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    go, real_frame, real_collect = tmp_path / "go", VTKSeries._frame, VTKSeries._collect
+    first = [True]
+
+    def held(self, *item):                  # (in the writer process, forked with this patch)
+        if first:
+            first.clear()
+            deadline = time.monotonic() + 3.0
+            while not go.exists() and time.monotonic() < deadline:
+                time.sleep(0.01)
+        return real_frame(self, *item)
+    waits = []
+    monkeypatch.setattr(VTKSeries, "_frame", held)
+    monkeypatch.setattr(VTKSeries, "_collect", lambda self, wait=False: (waits.append(wait),
+                                                                          real_collect(self, wait))[1])
+    series = VTKSeries(tmp_path / "out", model)
+    for k in range(41):
+        series.write(0.01 * k, model.x0)
+    assert not any(waits)
+    go.touch()
+    series.close()
+    assert (tmp_path / "out" / "plate.pvd").read_text().count("<DataSet") == 41 and not series.failed
 
 
 def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path):
