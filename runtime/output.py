@@ -85,11 +85,12 @@ def _collection_rows(t, names):
             n in enumerate(names)]
 
 
-# Frames handed to the writer process and not yet written, at most. A compiled batch's frames
-# come at its end, all at once (the loaded plate: up to 26): with 16, the run waited twice a
-# batch for the writer to catch up (45 ms of its 0.22 s; bench/README.md, twelfth session).
-# What is in flight is bounded in bytes too: this process holds the next message's frames
-# (FRAMES_A_MESSAGE) and the pipe's buffer the rest, until the writer reads them.
+# Frames handed to the writer process and not yet written, at most: several batches' frames
+# (a compiled batch's come at its end, all at once, at most FRAMES_A_MESSAGE: commands.Batches),
+# so that a writer that falls behind for a while does not stop the steps. (With 16, and
+# batches of 26 frames, the loaded plate waited twice a batch, 45 ms of its 0.22 s: bench/README.md,
+# twelfth session.) What is in flight stays bounded in bytes: this process holds the next
+# message's frames and the pipe's buffer the rest, until the writer reads them.
 FRAMES_AHEAD = 64
 # Frames that come within GROUP_S of the last message to the writer wait to go with the next
 # (at most FRAMES_A_MESSAGE in one): each message wakes the writer on the other core, and cost
