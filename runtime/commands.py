@@ -115,10 +115,6 @@ class Batches:
 
     # (the first batch is one step: a large model's step alone can take seconds)
     BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 1
-    # At most one message of VTK frames a batch: the writer process writes them while the next
-    # batch steps, and the run's end waits for a last batch's frames alone (the loaded plate:
-    # 8 frames instead of 23; its wall time 0.195 -> 0.182 s, bench/README.md, twelfth session).
-    FRAMES = FRAMES_A_MESSAGE
 
     def __init__(self, integ, rec, every, vtk_every, control=None, t_end=0.0):
         self.integ, self.rec, self.every, self.vtk_every = integ, rec, every, vtk_every
@@ -137,8 +133,10 @@ class Batches:
         tm, vtk, every = self.integ.timing, self.vtk_every, self.every
         count = min(self.BATCH_MAX, end - n, max(1, int(self.BATCH_S * tm.steps / tm.total)) if tm.total > 0
                     else self.FIRST)
-        if vtk:
-            count = min(count, vtk * self.FRAMES)
+        if vtk:     # at most one message of VTK frames a batch: the writer process writes them
+            # while the next batch steps, and the run's end waits for a last batch's frames alone
+            # (the loaded plate: 8 instead of 23; 0.195 -> 0.182 s, bench/README.md, twelfth session)
+            count = min(count, vtk * FRAMES_A_MESSAGE)
         out = self.integ.steps(state, h, count, n + 1, every, self.rows, self.points, self.control,
                                self.states, vtk, self.row_steps)
         state, done, written, failed = out[:4]

@@ -10,6 +10,7 @@ import pytest
 from ancf import dynamic
 from ancf.case import load_case
 from ancf.commands import Batches, run
+from ancf.output import FRAMES_A_MESSAGE
 from ancf.solvers import SimulationError
 
 
@@ -76,7 +77,7 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     assert any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
     # at most one message of frames a batch, which the writer writes while the next one steps
     assert [done for _, done in sizes] == [1, 56, 42]
-    assert max(sum((n + k) % 7 == 0 for k in range(1, done + 1)) for n, done in sizes) == Batches.FRAMES
+    assert max(sum((n + k) % 7 == 0 for k in range(1, done + 1)) for n, done in sizes) == FRAMES_A_MESSAGE
     steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
     assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
