@@ -4,6 +4,8 @@
     python bench/bench_step.py --meshes 6x2     # one mesh
     python bench/bench_step.py --case loaded_plate --meshes 6x2,16x8   # with the weight and drag
     python bench/bench_step.py --python         # the Python reference step too (full Newton)
+    python bench/bench_step.py --refresh-cost   # a new Newton matrix's cost in plain iterates
+    python bench/bench_step.py --refresh-iterates 6,16 --rounds 5   # the stepper's price of one, compared
 
 Per step, from the compiled step's own clocks: element kernels (force, and tangent where the
 Newton matrix is refreshed), the rest of assembly (gather, scatter, damping, joints),
@@ -17,25 +19,34 @@ truncation error); --exact-tol: Newton to tol = 1e-8 in every step, as before 20
 import argparse
 import dataclasses
 import resource
+import statistics
 import time
 
+import numpy as np
 from threadpoolctl import threadpool_info
 
 from ancf.case import Damping, Mesh, load_case
 from ancf.dynamic import Integrator
 from ancf.solvers import single_thread_blas
+from ancf.stepper import Stepper
 from ancf.system import system_of
 
 
-def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False):
+def integrator(case_name, n1, n2, newton, compiled=True, exact_tol=False):
     case = load_case(case_name)
     case = dataclasses.replace(case, mesh=Mesh(n1, n2), damping=Damping()) if case_name == "free_plate" \
         else dataclasses.replace(case, mesh=Mesh(n1, n2))
     model = system_of(case)
     share, cap = (0.0, 0.0) if exact_tol else case.solver.truncation_share
-    integ = Integrator(model, 2e-3, 0.8, newton=newton, tol=case.solver.step_tol, compiled=compiled,
-                       newton_share=share, newton_cap=cap)
-    st = integ._stepper
+    return Integrator(model, 2e-3, 0.8, newton=newton, tol=case.solver.step_tol, compiled=compiled,
+                      newton_share=share, newton_cap=cap)
+
+
+def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False, refresh_iterates=None):
+    integ = integrator(case_name, n1, n2, newton, compiled, exact_tol)
+    model, st = integ.model, integ._stepper
+    if refresh_iterates is not None:
+        st = integ._stepper = Stepper({**model.step_layout(), "refresh_iterates": refresh_iterates})
     s = integ.initial_state()
     with single_thread_blas():
         for _ in range(2):                     # warm-up: first factorisation, caches
@@ -55,7 +66,43 @@ def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False):
             "kernel_ms": per(kernels), "assembly_ms": per(t.assembly - kernels) if st else per(t.assembly),
             "factor_ms": per(t.factorization), "solve_ms": per(t.solve), "python_ms": per(t.python()),
             "iterations": t.iterations / t.steps, "factorizations": t.factorizations / t.steps,
+            "refresh_iterates": st.refresh_iterates if st else float("nan"),
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def best_of(f, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def refresh_cost(case_name, n1, n2, steps):
+    """What a new Newton matrix costs in plain iterates, as modified Newton meets them in this
+    mesh's steps: an iterate is a residual and a solve; a refresh, the residual's extra for
+    the tangent (modified Newton's Gauss rule) and its scatter, and the factorisation. Solves
+    and factorisations from the steps' clocks, residuals timed at the last step's state
+    (fastest of several)."""
+    integ = integrator(case_name, n1, n2, "modified")
+    st, s = integ._stepper, integ.initial_state()
+    with single_thread_blas():
+        for _ in range(2):
+            s = integ.advance(s, 2e-3)
+        i0, f0, ts0, tf0 = st.iterations, st.factorizations, st.t_solve, st.t_factor
+        for _ in range(steps):
+            s = integ.advance(s, 2e-3)
+        solve = (st.t_solve - ts0) / (st.iterations - i0)
+        factor = (st.t_factor - tf0) / max(st.factorizations - f0, 1)
+        q, v, acc = (np.ascontiguousarray(x, dtype=float) for x in (s.u, s.v, s.acc))
+        lam = np.ascontiguousarray(s.lam if len(s.lam) else np.zeros(1), dtype=float)
+        repeat = max(3, int(2e4 / (n1 * n2)))
+        plain = best_of(lambda: st.residual(q, v, acc, lam), repeat)
+        tangent = best_of(lambda: st.residual(q, v, acc, lam, 1.0, True, 1e5, 1e3, False), repeat)
+    iterate, refresh = plain + solve, tangent - plain + factor
+    return {"storage": st.storage, "residual": plain, "solve": solve, "tangent": tangent - plain, "factor": factor,
+            "ratio": refresh / iterate, "refresh_iterates": st.refresh_iterates}
 
 
 def main():
@@ -66,7 +113,16 @@ def main():
     ap.add_argument("--newton", default="full,modified")
     ap.add_argument("--python", action="store_true", help="also time the Python reference step (full Newton)")
     ap.add_argument("--exact-tol", action="store_true", help="Newton to tol = 1e-8 in every step")
+    ap.add_argument("--refresh-cost", action="store_true",
+                    help="what a new Newton matrix costs in plain iterates (modified Newton), per mesh")
+    ap.add_argument("--refresh-iterates", default="",
+                    help="comma-separated values of the stepper's refresh_iterates to compare (modified Newton)")
+    ap.add_argument("--rounds", type=int, default=1, help="interleaved rounds (median step time)")
     args = ap.parse_args()
+    if args.refresh_cost:
+        return print_refresh_costs(args)
+    if args.refresh_iterates:
+        return print_refresh_sweep(args)
     blas = [i["internal_api"] for i in threadpool_info() if i["user_api"] == "blas"]
     print(f"BLAS: {blas} (one thread in the step); element kernels on OMP_NUM_THREADS (default all) cores\n")
     print("| mesh | unknowns | Newton | storage | step (ms) | kernels | rest of assembly | factorisation | solve | "
@@ -74,7 +130,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for mesh in args.meshes.split(","):
         n1, n2 = map(int, mesh.split("x"))
-        steps = args.steps or max(3, int(4e4 / (n1 * n2 * 12)))
+        steps = steps_of(args, n1, n2)
         runs = [(newton,
                  True) for newton in args.newton.split(",")] + ([("full", False)] if args.python else [])
         for newton, compiled in runs:
@@ -83,6 +139,40 @@ def main():
                   f"{r['kernel_ms']:.2f} | {r['assembly_ms']:.2f} | {r['factor_ms']:.2f} | {r['solve_ms']:.2f} | "
                   f"{r['python_ms']:.2f} | {r['iterations']:.1f} | {r['factorizations']:.2f} | {r['rss_mb']:.0f} |",
                   flush=True)
+
+
+def steps_of(args, n1, n2):
+    return args.steps or max(3, int(4e4 / (n1 * n2 * 12)))
+
+
+def print_refresh_costs(args):
+    print("| mesh | storage | residual (µs) | solve | a refresh's tangent and scatter | factorisation | "
+          "refresh / iterate | the stepper's refresh_iterates |")
+    print("|---|---|---|---|---|---|---|---|")
+    for mesh in args.meshes.split(","):
+        n1, n2 = map(int, mesh.split("x"))
+        c = refresh_cost(args.case, n1, n2, steps_of(args, n1, n2))
+        print(f"| {mesh} | {c['storage']} | {1e6 * c['residual']:.1f} | {1e6 * c['solve']:.1f} | "
+              f"{1e6 * c['tangent']:.1f} | {1e6 * c['factor']:.1f} | {c['ratio']:.1f} | {c['refresh_iterates']:g} |",
+              flush=True)
+
+
+def print_refresh_sweep(args):
+    values = [float(x) for x in args.refresh_iterates.split(",")]
+    print(f"modified Newton; step: median of {args.rounds} interleaved round(s)\n")
+    print("| mesh | refresh_iterates | step (ms) | fastest | iterations/step | factorisations/step |")
+    print("|---|---|---|---|---|---|")
+    for mesh in args.meshes.split(","):
+        n1, n2 = map(int, mesh.split("x"))
+        runs = {value: [] for value in values}
+        for _ in range(args.rounds):
+            for value in values:
+                runs[value].append(measure(args.case, n1, n2, "modified", steps_of(args, n1, n2),
+                                           refresh_iterates=value))
+        for value, rs in runs.items():
+            times = [r["step_ms"] for r in rs]
+            print(f"| {mesh} | {value:g} | {statistics.median(times):.2f} | {min(times):.2f} | "
+                  f"{rs[0]['iterations']:.2f} | {rs[0]['factorizations']:.3f} |", flush=True)
 
 
 if __name__ == "__main__":

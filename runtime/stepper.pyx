@@ -67,14 +67,16 @@ cdef int JOINT_ROWS = 11
 cdef double GROWTH = 1.5
 # Elements from which the tangent loop runs on threads (the force-only loop: layout "parallel_min").
 cdef int PARALLEL_TANGENTS = 16      # (layout "parallel_tangents")
-# Increments that Anderson acceleration of a reused matrix's iteration looks back on.
 # The slowest contraction a reused matrix is assumed to give when its increments seem to
 # shrink faster (they shrink unevenly: measured on the strip and the loaded plate, 0.2 still
 # let a step end above the Newton tolerance).
 cdef double THETA_MIN = 0.3
-# What a new Newton matrix (tangent, scatter, factorisation) costs in plain iterates (residual
-# and solve): 6–8 from 6 × 2 to 64 × 32 (bench/bench_step.py). A constant, not a clock, so
-# that a run's iterates do not depend on the machine's load.
+# The price of a new Newton matrix (tangent, scatter, factorisation) in plain iterates (residual
+# and solve), as the refresh test takes it (layout "refresh_iterates"). Measured, a refresh
+# costs 8–9 iterates at 6 × 2 and 16–23 from 16 × 8 to 64 × 32 (bench/bench_step.py
+# --refresh-cost), but the test's count of the iterates a matrix still needs is rough: 16 for
+# the wide bands gave the same step times as 6 (bench/README.md, thirteenth session). A
+# constant, not a clock, so that a run's iterates do not depend on the machine's load.
 cdef double REFRESH_ITERATES = 6.0
 # Bandwidths up to which the band's Cholesky factor is double precision (single beyond).
 cdef int OWN_BAND = 64
@@ -84,6 +86,7 @@ cdef int OWN_BAND = 64
 cdef enum:
     BLOCK = 64
     NARROW_BLOCK = 32
+# Increments that Anderson acceleration of a reused matrix's iteration looks back on.
 cdef int ANDERSON = 5
 
 
@@ -357,6 +360,7 @@ cdef class Stepper:
     cdef int nhist, hnext
     cdef bint have_prev
     cdef public bint anderson
+    cdef readonly double refresh_iterates   # (layout "refresh_iterates")
     cdef readonly long accelerated
     # Turning a reused matrix with the nodes: where each node's four vectors start among the
     # unknowns (−1: fixed) and their reference values; the nodes' frames where the matrix was
@@ -472,6 +476,7 @@ cdef class Stepper:
         self.Fprev, self.Dprev = np.zeros(nx), np.zeros(nx)
         self.G = np.zeros((ANDERSON, ANDERSON))
         self.anderson = L.get("anderson", True)
+        self.refresh_iterates = L.get("refresh_iterates", REFRESH_ITERATES)
         self.nodes, self.nx0 = L["node_vectors"], L["node_x0"]
         nn = self.nodes.shape[0]
         self.Tref, self.Rn, self.Tnow = np.zeros((nn, 9)), np.zeros((nn, 9)), np.zeros((nn, 9))
@@ -843,11 +848,12 @@ cdef class Stepper:
         self.cons = _norm(&self.phi[0], self.m) if self.m else 0.0
 
     def residual(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double load=1.0,
-                 bint tangent=False, double bp=0.0, double gp=0.0):
-        """(r, phi) at (q, v, q̈, λ): a check of the compiled residual against the Python one."""
+                 bint tangent=False, double bp=0.0, double gp=0.0, bint exact=True):
+        """(r, phi) at (q, v, q̈, λ): a check of the compiled residual against the Python one
+        (with `tangent`, the Newton matrix is made too: exact, or with modified Newton's rule)."""
         if tangent:
             self.have_factor = False        # the border is overwritten: the factor no longer matches it
-        self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, load, tangent, True, bp, gp)
+        self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, load, tangent, exact, bp, gp)
         return np.array(self.r), np.array(self.phi[:self.m])
 
     def newton_matrix(self, double[::1] q, double[::1] v, double[::1] acc, double[::1] lam, double bp,
@@ -1344,7 +1350,7 @@ cdef class Stepper:
         cdef double target = lim * (1 - theta) / theta          # the increment that passes the test
         if dn <= target:
             return False
-        return log(target / dn) / log(theta) > 2 + REFRESH_ITERATES
+        return log(target / dn) / log(theta) > 2 + self.refresh_iterates
 
     cdef double _size(self, const double* du) noexcept nogil:
         """|du| in metres: each coordinate times the length that turns it into a displacement."""

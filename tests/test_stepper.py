@@ -232,6 +232,23 @@ def test_modified_newton_takes_back_increments_that_make_things_worse():
     assert np.abs(z - ref).max() < 1e-6 * np.abs(ref).max()
 
 
+def test_a_refresh_s_price_sets_how_long_a_matrix_is_carried():
+    # The refresh test weighs the iterates a carried matrix still needs against a new one's
+    # price in iterates (layout "refresh_iterates"): priced higher, the matrix is carried
+    # longer (fewer factorisations, more iterates); at any price each step ends within its
+    # tolerance, so the trajectory stays the full-Newton one.
+    system = mechanism("fixed")
+    _, ref = tip_history(system, 50, 2e-3, newton="full")
+    counts = []
+    for price in (0.0, 6.0, 100.0):
+        integ, z = tip_history(system, 50, 2e-3, layout={"refresh_iterates": price})
+        assert integ._stepper.refresh_iterates == price
+        assert np.abs(z - ref).max() < 1e-6 * np.abs(ref).max(), price
+        counts.append((integ._stepper.factorizations, integ._stepper.iterations))
+    (f0, i0), (f6, i6), (f100, i100) = counts
+    assert f0 > f6 > f100 and i0 < i6 < i100, counts
+
+
 def test_a_kernel_of_another_signature_is_refused():
     layout = plate().step_layout()
     layout["element"] = mk.JOINT
