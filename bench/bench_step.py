@@ -42,14 +42,12 @@ def integrator(case_name, n1, n2, newton, compiled=True, exact_tol=False):
                       newton_share=share, newton_cap=cap)
 
 
-def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False, refresh_iterates=None):
-    integ = integrator(case_name, n1, n2, newton, compiled, exact_tol)
-    model, st = integ.model, integ._stepper
-    if refresh_iterates is not None:
-        st = integ._stepper = Stepper({**model.step_layout(), "refresh_iterates": refresh_iterates})
-    s = integ.initial_state()
+def timed_steps(integ, steps):
+    """(the last state, wall time, the compiled step's kernel time) of `steps` steps of 2 ms
+    after two warm-up steps (the first factorisation, caches); integ.timing counts from there."""
+    st, s = integ._stepper, integ.initial_state()
     with single_thread_blas():
-        for _ in range(2):                     # warm-up: first factorisation, caches
+        for _ in range(2):
             s = integ.advance(s, 2e-3)
         integ.timing.__init__()
         k0 = st.t_kernels if st else 0.0
@@ -57,16 +55,23 @@ def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False, re
         for _ in range(steps):
             s = integ.advance(s, 2e-3)
         wall = time.perf_counter() - t0
+    return s, wall, (st.t_kernels - k0) if st else float("nan")
+
+
+def measure(case_name, n1, n2, newton, steps, compiled=True, exact_tol=False, refresh_iterates=None):
+    integ = integrator(case_name, n1, n2, newton, compiled, exact_tol)
+    model, st = integ.model, integ._stepper
+    if refresh_iterates is not None:
+        st = integ._stepper = Stepper({**model.step_layout(), "refresh_iterates": refresh_iterates})
+    _, wall, kernels = timed_steps(integ, steps)
     t = integ.timing
     per = lambda x: 1e3 * x / t.steps  # noqa: E731
-    kernels = (st.t_kernels - k0) if st else float("nan")
     return {"mesh": f"{n1}x{n2}", "dofs": model.n + model.m,
             "newton": newton + ("" if compiled else " (Python)"),
             "storage": st.storage if st else "-", "step_ms": 1e3 * wall / t.steps,
             "kernel_ms": per(kernels), "assembly_ms": per(t.assembly - kernels) if st else per(t.assembly),
             "factor_ms": per(t.factorization), "solve_ms": per(t.solve), "python_ms": per(t.python()),
             "iterations": t.iterations / t.steps, "factorizations": t.factorizations / t.steps,
-            "refresh_iterates": st.refresh_iterates if st else float("nan"),
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
@@ -86,15 +91,11 @@ def refresh_cost(case_name, n1, n2, steps):
     and factorisations from the steps' clocks, residuals timed at the last step's state
     (fastest of several)."""
     integ = integrator(case_name, n1, n2, "modified")
-    st, s = integ._stepper, integ.initial_state()
+    st = integ._stepper
+    s, _, _ = timed_steps(integ, steps)
+    t = integ.timing
+    solve, factor = t.solve / t.iterations, t.factorization / max(t.factorizations, 1)
     with single_thread_blas():
-        for _ in range(2):
-            s = integ.advance(s, 2e-3)
-        i0, f0, ts0, tf0 = st.iterations, st.factorizations, st.t_solve, st.t_factor
-        for _ in range(steps):
-            s = integ.advance(s, 2e-3)
-        solve = (st.t_solve - ts0) / (st.iterations - i0)
-        factor = (st.t_factor - tf0) / max(st.factorizations - f0, 1)
         q, v, acc = (np.ascontiguousarray(x, dtype=float) for x in (s.u, s.v, s.acc))
         lam = np.ascontiguousarray(s.lam if len(s.lam) else np.zeros(1), dtype=float)
         repeat = max(3, int(2e4 / (n1 * n2)))
