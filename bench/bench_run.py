@@ -6,7 +6,9 @@
 Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
 frames off; figures off with the VTK writer forked from the run itself (as before
 2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there), and with a
-message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as before). Each run's
+message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as before); and the
+defaults with the VTK writer forked before the command's imports, beside the figure process
+(as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself). Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
 the simulated 2 s over the median (faster than real time).
@@ -31,6 +33,10 @@ LATE = ("import ancf.workers as w\n"
 
 ONE = "import ancf.output\nancf.output.FRAMES_A_MESSAGE = 1\n"
 
+EARLY = ("import ancf.workers as w\n"
+         "_figures, _writer = w.FigureProcess(), w.WriterProcess()\n"
+         "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
+
 
 def variants(folder):
     text = Path(load_case("loaded_plate").source).read_text()
@@ -42,6 +48,7 @@ def variants(folder):
         cases[name] = (path, "")
     cases["plot = false, writer forked from the run"] = (cases["plot = false"][0], LATE)
     cases["plot = false, a message a frame"] = (cases["plot = false"][0], ONE)
+    cases["defaults, writer forked before the imports"] = (cases["defaults"][0], EARLY)
     return cases
 
 

@@ -41,9 +41,12 @@ def mesh_option(text):
 
 def _simulation(command):
     def run(args):
-        # `run` forks its figure process and its VTK writer first: Matplotlib's import (1–2 s)
-        # then has the idle core while this one imports the rest and builds the model, and
-        # neither fork is from a large process (whose pages the steps would then copy).
+        # `run` forks its figure process first: Matplotlib's import (1–2 s) then has the idle
+        # core while this one imports the rest and builds the model. The VTK writer needs
+        # NumPy, SciPy and the model's modules as this process does: forked once they are
+        # imported, it does not import them a second time beside the other two processes
+        # (the loaded plate's whole command 10 % faster on 2 cores, bench/README.md). Neither
+        # fork is from a large process (whose pages the steps would then copy): no model yet.
         from ancf.workers import FigureProcess, WriterProcess
         if command == "run" and "numpy" not in sys.modules:
             # BLAS runs on one thread in a run's steps (ancf.solvers.single_thread_blas): said
@@ -54,6 +57,7 @@ def _simulation(command):
         try:
             if command == "run":
                 figures = FigureProcess()
+                import ancf.commands  # noqa: F401 (all that the writer imports but meshio)
                 writer = WriterProcess()
             return simulation(args, figures, writer)
         finally:

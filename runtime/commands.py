@@ -163,7 +163,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     figures: the ancf.workers.FigureProcess to draw the figures (`ancf run` forks it before
     its imports), else one is forked here; it is ended when the figures are drawn, or at once
     without `plot`. writer: an ancf.workers.WriterProcess for the VTK frames (`ancf run` forks
-    it before its imports too), with `case` (whose model this is), else the frames' writer is
+    it after its imports, before the model), with `case` (whose model this is), else the frames' writer is
     forked from this process; ended at once without frames.
     """
     share, cap = solver.truncation_share

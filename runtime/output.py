@@ -110,7 +110,7 @@ def _frame_writer(series, conn, parent_end):
 
 
 def serve_case(conn):
-    """The writer process forked before the run's imports (ancf.workers.WriterProcess): its
+    """The writer process forked before the run's model (ancf.workers.WriterProcess): its
     series is built from the first message, (case, out, per_element, collection rows, frames
     done), the model from the case as the parent built it; then frames as _frame_writer."""
     try:

@@ -1,5 +1,5 @@
 """Forked worker processes beside a run's steps: the figure process, the VTK writer forked
-before the run (WriterProcess), and the fork, start and stop that the VTK writer
+before the run's model (WriterProcess), and the fork, start and stop that the VTK writer
 (ancf.output.VTKSeries) shares with them.
 
 Standard library only, so that the command line can fork the figure process before it
@@ -200,7 +200,7 @@ def _writer_worker(conn, parent_end):
     try:
         import meshio  # noqa: F401
 
-        import ancf.case  # noqa: F401 (what the case it is sent unpickles to: 0.3 s of imports)
+        import ancf.case  # noqa: F401 (what the case it is sent unpickles to; `ancf run` has imported it)
         import ancf.system  # noqa: F401 (the model, from the case)
         from ancf.output import serve_case
     except Exception:                       # noqa: BLE001 (the parent finds it gone, and says so)
@@ -209,8 +209,8 @@ def _writer_worker(conn, parent_end):
 
 
 class WriterProcess:
-    """A VTK writer process forked while this process is small (`ancf run` does so before its
-    imports, beside the figure process), for the run's ancf.output.VTKSeries to take. A fork
+    """A VTK writer process forked while this process is small (`ancf run` does so after its
+    imports, before the model), for the run's ancf.output.VTKSeries to take. A fork
     from the running process itself costs that process a copy of each page it then writes
     that the child still shares: 0.06-0.08 s of the loaded plate's 0.4 s (bench/README.md).
     `take()` hands it over (None if it is gone); `close()` ends it if nobody took it."""

@@ -499,7 +499,7 @@ def test_a_batch_of_frames_goes_to_a_busy_writer_without_waiting_for_it(tmp_path
 
 
 def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path):
-    # `ancf run` forks its VTK writer before its imports (ancf.workers.WriterProcess), and the
+    # `ancf run` forks its VTK writer before it builds the model (ancf.workers.WriterProcess), and the
     # writer builds its own model from the case: the files must be those of a writer forked
     # from the run, which has the run's model as it is, to the byte.
     from ancf.system import system_of
