@@ -8,7 +8,9 @@ frames off; figures off with the VTK writer forked from the run itself (as befor
 2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there), and with a
 message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as before); and the
 defaults with the VTK writer forked before the command's imports, beside the figure process
-(as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself). Each run's
+(as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), and
+with the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every
+module). Each run calls ancf.cli.console, as the `ancf` command does. Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
 the simulated 2 s over the median (faster than real time).
@@ -33,6 +35,8 @@ LATE = ("import ancf.workers as w\n"
 
 ONE = "import ancf.output\nancf.output.FRAMES_A_MESSAGE = 1\n"
 
+TEARDOWN = "import sys\nimport ancf.cli\nancf.cli.console = lambda argv: sys.exit(ancf.cli.main(argv))\n"
+
 EARLY = ("import ancf.workers as w\n"
          "_figures, _writer = w.FigureProcess(), w.WriterProcess()\n"
          "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
@@ -49,12 +53,12 @@ def variants(folder):
     cases["plot = false, writer forked from the run"] = (cases["plot = false"][0], LATE)
     cases["plot = false, a message a frame"] = (cases["plot = false"][0], ONE)
     cases["defaults, writer forked before the imports"] = (cases["defaults"][0], EARLY)
+    cases["defaults, the interpreter's teardown at exit"] = (cases["defaults"][0], TEARDOWN)
     return cases
 
 
 def run_once(path, prelude, out):
-    code = prelude + f"import sys\nfrom ancf.cli import main\nsys.exit(main(['run', {str(path)!r}, '--quiet', " \
-                     f"'--out', {str(out)!r}]))\n"
+    code = prelude + f"from ancf.cli import console\nconsole(['run', {str(path)!r}, '--quiet', '--out', {str(out)!r}])\n"
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     whole = time.perf_counter() - t0

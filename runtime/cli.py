@@ -1,5 +1,6 @@
 """The `ancf` command line (DESIGN.md section 5)."""
 import argparse
+import atexit
 import os
 import sys
 from pathlib import Path
@@ -387,5 +388,28 @@ def main(argv=None):
     return args.func(args)
 
 
+def console(argv=None):
+    """The `ancf` command (and `python -m ancf.cli`): main(argv), then an exit that skips the
+    interpreter's teardown of its modules and objects, 0.1 s on this 2-core VM (most of it
+    NumPy's and SciPy's; the loaded plate's whole command takes 1.3 s). Nothing it would do
+    is left undone: the atexit handlers run (multiprocessing's, which ends daemonic
+    children, among them), the standard streams are flushed, and each file a command
+    writes is closed before main returns."""
+    try:
+        code = main(argv)
+    except SystemExit as stop:      # argparse's --help and usage errors
+        code = stop.code
+    atexit._run_exitfuncs()         # (what sys.exit would run first; CPython has no public name for it)
+    if code is not None and not isinstance(code, int):
+        print(code, file=sys.stderr)
+        code = 1
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):     # a closed pipe (`ancf cases | head -1`) or stream
+            pass
+    os._exit(code or 0)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

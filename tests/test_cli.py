@@ -1,6 +1,9 @@
 """The command line and the output contract of DESIGN.md section 5."""
 import csv
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,10 +15,18 @@ from ancf.model import PlateModel
 from ancf.solvers import solve_static
 
 
-@pytest.fixture(scope="module")
-def free_plate_run(tmp_path_factory):
+@pytest.fixture(scope="module", params=["main", "command"])
+def free_plate_run(tmp_path_factory, request):
+    # Run in this process, and by the command, whose exit skips the interpreter's teardown
+    # (ancf.cli.console): its files must be as whole.
     out = tmp_path_factory.mktemp("run")
-    assert main(["run", "free_plate", "--out", str(out), "--quiet"]) == 0
+    args = ["run", "free_plate", "--out", str(out), "--quiet"]
+    if request.param == "main":
+        assert main(args) == 0
+    else:
+        done = subprocess.run([sys.executable, "-m", "ancf.cli", *args], capture_output=True, text=True,
+                              timeout=600)
+        assert done.returncode == 0, done.stderr
     return out
 
 
@@ -64,6 +75,29 @@ def test_cases_lists_the_bundled_cases(capsys):
     assert "free_plate" in text and "loaded_plate" in text
 
 
+
+
+def test_the_command_runs_the_exit_handlers_flushes_and_gives_the_exit_code(tmp_path):
+    # ancf.cli.console ends the process without the interpreter's teardown: what an exit
+    # does that matters must still be done.
+    marker = tmp_path / "handler"
+    code = ("import atexit, pathlib, sys, ancf.cli\n"
+            f"atexit.register(pathlib.Path({str(marker)!r}).write_text, 'ran')\n"
+            "ancf.cli.console(sys.argv[1:])\n")
+    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+
+    def command(*args):
+        marker.unlink(missing_ok=True)
+        done = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
+                              env=buffered)
+        assert marker.read_text() == "ran"
+        return done
+    done = command("cases")                 # stdout is a pipe: block-buffered until flushed
+    assert done.returncode == 0 and done.stdout.splitlines()[-1].startswith("strip")
+    done = command("run", "no_such_case")
+    assert done.returncode == 2 and "'no_such_case' is neither a file nor a bundled case" in done.stderr
+    done = command("run", "--no-such-option")
+    assert done.returncode == 2 and "unrecognized arguments: --no-such-option" in done.stderr
 
 
 def test_a_bad_case_gets_one_message_and_no_work(tmp_path, capsys):
