@@ -46,7 +46,7 @@ def _simulation(command):
         # core while this one imports the rest and builds the model. The VTK writer needs
         # NumPy, SciPy and the model's modules as this process does: forked once they are
         # imported, it does not import them a second time beside the other two processes
-        # (the loaded plate's whole command 10 % faster on 2 cores, bench/README.md). Neither
+        # (0.3 s of the loaded plate's 1.6 s on 2 cores, bench/README.md). Neither
         # fork is from a large process (whose pages the steps would then copy): no model yet.
         from ancf.workers import FigureProcess, WriterProcess
         if command == "run" and "numpy" not in sys.modules:
