@@ -172,6 +172,8 @@ def _figure(path, t, y, initial, fitted, column, result):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from ancf.output import save_figure
     fig, (ax, ax2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5.5), gridspec_kw={"height_ratios": (3, 1)})
     ax.plot(t, y, ".", ms=2.5, color="0.3", label="measured")
     ax.plot(t, initial, "--", lw=1, color="tab:orange", label="start")
@@ -185,6 +187,4 @@ def _figure(path, t, y, initial, fitted, column, result):
     ax2.set_ylabel("fitted − measured")
     ax2.set_xlabel("t (s)")
     ax2.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save_figure(fig, path, 100)

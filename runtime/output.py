@@ -51,6 +51,18 @@ def write_summary(out, summary):
     return path
 
 
+def save_figure(fig, path, dpi):
+    """fig laid out tight, written to path and closed. The layout engine is dropped once the
+    layout is done: the placeholder that tight_layout leaves makes savefig draw the figure
+    once more before it draws it (a dry run), 0.03-0.04 s of the loaded plate's 0.27 s
+    displacement figure, for the same PNG byte for byte."""
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.set_layout_engine(None)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
 def component_plot(path, series, ylabel, title):
     """x, y and z of each (label, t, values (n, 3)) against time, one panel per component."""
     import matplotlib
@@ -66,9 +78,7 @@ def component_plot(path, series, ylabel, title):
     axes[0].legend(fontsize=8)
     axes[0].set_title(title)
     axes[-1].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, 110)
 
 
 COLLECTION_EVERY_S = 0.5    # wall time between rewrites of plate.pvd during a run
@@ -611,8 +621,6 @@ def trajectory_figure(out, title, points, pos):
     axes[0].set_aspect("equal", adjustable="datalim")
     axes[0].legend(fontsize=8)
     fig.suptitle(title)
-    fig.tight_layout()
     path = Path(out) / "trajectory.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, 110)
     return path

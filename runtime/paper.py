@@ -15,6 +15,7 @@ import numpy as np
 
 from ancf.case import Mesh, load_case
 from ancf.identify import drag_coefficients, fit_damping, peaks, van_der_pol_amplitude, youngs_modulus
+from ancf.output import save_figure
 from ancf.solvers import SimulationError
 from ancf.study import Engine, case_hash
 
@@ -177,12 +178,6 @@ def _label(ax, xlabel, title, **title_style):
     ax.grid(True, alpha=0.3)
 
 
-def _save(plt, fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-
-
 def _tip_figure(path, t, pos, labels):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 3.6))
@@ -190,7 +185,7 @@ def _tip_figure(path, t, pos, labels):
         ax.plot(t, pos[:, i, 2], label=lab)
     _label(ax, "t (s)", "Fig. 14: loaded plate, the free edge (6 × 2)")
     ax.legend(fontsize=8)
-    _save(plt, fig, path)
+    save_figure(fig, path, 90)
 
 
 def _path_figure(path, pos, labels):
@@ -203,7 +198,7 @@ def _path_figure(path, pos, labels):
         _label(ax, f"{h} (m)", f"Fig. 8: paths, {name} view", fontsize=10)
     axes[0].set_aspect("equal", adjustable="datalim")
     axes[0].legend(fontsize=7)
-    _save(plt, fig, path)
+    save_figure(fig, path, 90)
 
 
 def _decay_figure(path, t, z, tp, A, vdp):
@@ -219,4 +214,4 @@ def _decay_figure(path, t, z, tp, A, vdp):
     ax.plot(t[sel], centre - env[sel], "k--", lw=0.8)
     _label(ax, "t (s)", "Fig. 13: free plate with air drag")
     ax.legend(fontsize=7)
-    _save(plt, fig, path)
+    save_figure(fig, path, 90)

@@ -139,6 +139,8 @@ def plot(path, keys, points, results, along=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from ancf.output import save_figure
     along = list(along or keys[:2])
     ok = [(p, r) for p, r in zip(points, results) if r and r["status"] == "ok"]
     if not ok:
@@ -177,9 +179,7 @@ def plot(path, keys, points, results, along=None):
         ax.axis("off")
     if second and lines:
         axes[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save_figure(fig, path, 90)
     return path
 
 
