@@ -393,8 +393,9 @@ def console(argv=None):
     interpreter's teardown of its modules and objects, 0.1 s on this 2-core VM (most of it
     NumPy's and SciPy's; the loaded plate's whole command takes 1.3 s). Nothing it would do
     is left undone: the atexit handlers run (multiprocessing's, which ends daemonic
-    children, among them), the standard streams are flushed, and each file a command
-    writes is closed before main returns."""
+    children, among them), the standard streams are flushed (output that cannot be written
+    makes the exit code 120, as Python's own exit does), and each file a command writes is
+    closed before main returns."""
     try:
         code = main(argv)
     except SystemExit as stop:      # argparse's --help and usage errors
@@ -405,9 +406,16 @@ def console(argv=None):
         code = 1
     for stream in (sys.stdout, sys.stderr):
         try:
-            stream.flush()
-        except (OSError, ValueError):     # a closed pipe (`ancf cases | head -1`) or stream
+            if stream is not None and not stream.closed:
+                stream.flush()
+        except BrokenPipeError:     # the reader has gone (`ancf cases | head -1`): nothing is lost to it
             pass
+        except OSError as err:      # a full disk, say: the output is not whole
+            try:
+                print(f"ancf: the standard output could not be written: {err}", file=sys.__stderr__)
+            except (OSError, AttributeError):
+                pass
+            code = code or 120
     os._exit(code or 0)
 
 

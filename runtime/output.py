@@ -55,10 +55,13 @@ def save_figure(fig, path, dpi):
     """fig laid out tight, written to path and closed. The layout engine is dropped once the
     layout is done: the placeholder that tight_layout leaves makes savefig draw the figure
     once more before it draws it (a dry run), 0.03-0.04 s of the loaded plate's 0.27 s
-    displacement figure, for the same PNG byte for byte."""
+    displacement figure, for the same PNG byte for byte. (None is "no engine" only where
+    the rcParams ask for none by default, as here: a user's matplotlibrc may ask for one.)"""
+    import matplotlib
     import matplotlib.pyplot as plt
     fig.tight_layout()
-    fig.set_layout_engine(None)
+    with matplotlib.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
 

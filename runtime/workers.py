@@ -10,6 +10,7 @@ import multiprocessing
 import os
 import pickle
 import signal
+import sys
 import warnings
 
 # Larger models write their frames in line (ancf.output.VTKSeries), and a figure process
@@ -193,10 +194,15 @@ def _writer_worker(conn, parent_end):
     """The VTK writer forked first: what frames need is imported here while the parent imports
     the same, and the series comes with the first message (ancf.output.serve_case)."""
     in_child(parent_end)
-    # One BLAS thread, as the steps take it: a frame's small products gain nothing from more,
-    # and a pool's spinning threads would take the core the steps run on.
+    # One thread for BLAS and for the kernels' OpenMP loops: a frame's small products gain
+    # nothing from more, and a pool's spinning threads would take the core the steps run on.
+    # Said in the environment for libraries not loaded yet; set through threadpoolctl in
+    # those the parent had loaded (`ancf run` forks the writer after its imports).
     for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[name] = "1"
+    if "numpy" in sys.modules:
+        from threadpoolctl import threadpool_limits
+        threadpool_limits(limits=1)
     try:
         import meshio  # noqa: F401
 

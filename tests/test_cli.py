@@ -100,6 +100,41 @@ def test_the_command_runs_the_exit_handlers_flushes_and_gives_the_exit_code(tmp_
     assert done.returncode == 2 and "unrecognized arguments: --no-such-option" in done.stderr
 
 
+def test_the_command_says_when_its_output_cannot_be_written(tmp_path):
+    # Python's own exit gives 120 when the standard output cannot be flushed, and 0 when it
+    # was closed before the start: so does ancf.cli.console.
+    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+    command = f"{sys.executable} -m ancf.cli cases"
+    full = subprocess.run(f"{command} > /dev/full", shell=True, capture_output=True, text=True, env=buffered,
+                          timeout=120)
+    assert full.returncode == 120 and "the standard output could not be written" in full.stderr
+    closed = subprocess.run(f"{command} >&-", shell=True, capture_output=True, text=True, env=buffered,
+                            timeout=120)
+    assert closed.returncode == 0 and closed.stderr == ""
+
+
+def test_a_users_matplotlibrc_layout_leaves_the_figures_as_they_are():
+    # ancf.output.save_figure drops the layout engine after tight_layout; a matplotlibrc that
+    # asks for a layout by default must not bring one back at savefig.
+    import io
+    import warnings
+
+    import matplotlib
+
+    from ancf.output import component_plot
+    t = np.linspace(0.0, 1.0, 50)
+
+    def png(rc):
+        buf = io.BytesIO()
+        with matplotlib.rc_context(rc), warnings.catch_warnings():
+            warnings.simplefilter("ignore")     # (constrained: "the figure layout has changed to tight")
+            component_plot(buf, [("p = (0.4, 0.1)", t, np.c_[t, t ** 2, np.sin(t)])], "u{} (m)", "title")
+        return buf.getvalue()
+    plain = png({})
+    assert png({"figure.autolayout": True}) == plain
+    assert png({"figure.constrained_layout.use": True}) == plain
+
+
 def test_a_bad_case_gets_one_message_and_no_work(tmp_path, capsys):
     path = tmp_path / "bad.toml"
     path.write_text(Path(load_case("free_plate").source).read_text().replace("nu = 0.3", "nu = 0.7"))
