@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -30,9 +31,10 @@ def with_dry_run(fig, path, dpi):
 
 
 def figures(out, rows, title):
+    """{name: a function that draws that figure into out}."""
     t, points, d, pos = rows
-    return (lambda: output.displacement_figure(out, title, points, t, d),
-            lambda: output.trajectory_figure(out, title, points, pos))
+    return {"displacements": lambda: output.displacement_figure(out, title, points, t, d),
+            "trajectory": lambda: output.trajectory_figure(out, title, points, pos)}
 
 
 def main():
@@ -43,20 +45,20 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         runs = Path(tmp) / "run"
         run(case, runs, progress=False)
-        import numpy as np
         table = np.loadtxt(runs / "points.csv", delimiter=",", skiprows=1)
         t, pos = table[:, 0], table[:, 1:].reshape(len(table), -1, 3)
         points = [tuple(p) for p in case.output.points]
         rows = (t, points, pos - pos[0], pos)
         ways = {"dry run dropped (now)": output.save_figure, "with savefig's dry run (before)": with_dry_run}
-        times = {(way, name): [] for way in ways for name in ("displacements", "trajectory")}
+        names = list(figures(tmp, rows, ""))
+        times = {(way, name): [] for way in ways for name in names}
         pngs = {}
         for _ in range(args.rounds + 1):           # the first round warms the caches, not counted
             for way, save in ways.items():
                 out = Path(tmp) / way.split()[0]
                 out.mkdir(exist_ok=True)
                 output.save_figure = save
-                for name, draw in zip(("displacements", "trajectory"), figures(out, rows, case.title or "")):
+                for name, draw in figures(out, rows, case.title or "").items():
                     t0 = time.perf_counter()
                     path = draw()
                     times[(way, name)].append(time.perf_counter() - t0)
@@ -65,7 +67,7 @@ def main():
     print(f"{args.rounds} rounds, interleaved, after one to warm up; seconds a figure\n")
     print("| figure | dry run dropped (now): median | min | with savefig's dry run (before): median | min |")
     print("|---|---|---|---|---|")
-    for name in ("displacements", "trajectory"):
+    for name in names:
         cells = []
         for way in ways:
             ts = times[(way, name)][1:]

@@ -191,8 +191,9 @@ class FigureProcess:
 
 
 def _writer_worker(conn, parent_end):
-    """The VTK writer forked first: what frames need is imported here while the parent imports
-    the same, and the series comes with the first message (ancf.output.serve_case)."""
+    """The VTK writer forked before the run's model: what frames need is imported here (meshio
+    alone, forked by `ancf run` after its imports), and the series comes with the first
+    message (ancf.output.serve_case)."""
     in_child(parent_end)
     # One thread for BLAS and for the kernels' OpenMP loops: a frame's small products gain
     # nothing from more, and a pool's spinning threads would take the core the steps run on.

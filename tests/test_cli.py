@@ -14,6 +14,10 @@ from ancf.cli import main
 from ancf.model import PlateModel
 from ancf.solvers import solve_static
 
+# The environment of a command whose standard output is block-buffered into a pipe, as a
+# user's is (this machine's sets PYTHONUNBUFFERED).
+BUFFERED = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+
 
 @pytest.fixture(scope="module", params=["main", "command"])
 def free_plate_run(tmp_path_factory, request):
@@ -84,12 +88,11 @@ def test_the_command_runs_the_exit_handlers_flushes_and_gives_the_exit_code(tmp_
     code = ("import atexit, pathlib, sys, ancf.cli\n"
             f"atexit.register(pathlib.Path({str(marker)!r}).write_text, 'ran')\n"
             "ancf.cli.console(sys.argv[1:])\n")
-    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
 
     def command(*args):
         marker.unlink(missing_ok=True)
         done = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
-                              env=buffered)
+                              env=BUFFERED)
         assert marker.read_text() == "ran"
         return done
     done = command("cases")                 # stdout is a pipe: block-buffered until flushed
@@ -103,12 +106,11 @@ def test_the_command_runs_the_exit_handlers_flushes_and_gives_the_exit_code(tmp_
 def test_the_command_says_when_its_output_cannot_be_written(tmp_path):
     # Python's own exit gives 120 when the standard output cannot be flushed, and 0 when it
     # was closed before the start: so does ancf.cli.console.
-    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
     command = f"{sys.executable} -m ancf.cli cases"
-    full = subprocess.run(f"{command} > /dev/full", shell=True, capture_output=True, text=True, env=buffered,
+    full = subprocess.run(f"{command} > /dev/full", shell=True, capture_output=True, text=True, env=BUFFERED,
                           timeout=120)
     assert full.returncode == 120 and "the standard output could not be written" in full.stderr
-    closed = subprocess.run(f"{command} >&-", shell=True, capture_output=True, text=True, env=buffered,
+    closed = subprocess.run(f"{command} >&-", shell=True, capture_output=True, text=True, env=BUFFERED,
                             timeout=120)
     assert closed.returncode == 0 and closed.stderr == ""
 
