@@ -11,12 +11,15 @@ import os
 import pickle
 import signal
 import sys
+import threading
 import warnings
 
 # Larger models write their frames in line (ancf.output.VTKSeries), and a figure process
 # is not forked from them: a fork would copy their memory page by page as the steps rewrite it.
 PROCESS_MAX_UNKNOWNS = 50_000
 WRITER_GRACE_S = 60.0  # s a writer process that has its last frame may take to end
+# s the figures wait for the figure process's import before they are drawn in line instead
+FIGURE_IMPORT_WAIT_S = 1.0
 
 
 def can_fork():
@@ -105,24 +108,20 @@ def in_line(jobs):
 
 
 def _figure_worker(conn, parent_end):
-    """The figure process: Matplotlib's import, then one list of jobs from conn [(function,
-    args)], drawn side by side (the first here, each other in a fork of this process), and
-    their answers sent back, each with the warnings it raised (the parent raises them again,
-    so that they are counted as in line)."""
+    """The figure process: Matplotlib's import, then ("ready",) to the parent, then one list of
+    jobs from conn [(function, args)], drawn side by side (the first here, each other in a
+    fork of this process), and their answers sent back, each with the warnings it raised (the
+    parent raises them again, so that they are counted as in line)."""
     in_child(parent_end)
+    # The import runs in a thread at nice 19 (on Linux a thread's own): it takes what the
+    # steps and the VTK writer leave of the cores. This thread draws, at the command's
+    # priority: the run is over by then and waits for the figures, so on a core that other
+    # programs keep busy they are not held up at nice 19 (bench/README.md).
+    importer = threading.Thread(target=_import_for_figures, name="ancf-figures-import")
+    importer.start()
+    importer.join()
     try:
-        os.nice(19)     # the import takes what the steps and the VTK writer leave of the cores
-    except OSError:
-        pass
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401
-
-        import ancf.output  # noqa: F401 (the jobs' functions: forked before the parent imported it)
-    except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
-        pass
-    try:
+        conn.send(("ready",))
         jobs = conn.recv()
         if jobs is None:
             return
@@ -139,6 +138,23 @@ def _figure_worker(conn, parent_end):
         pass
 
 
+def _import_for_figures():
+    """Matplotlib's import (and ancf.output's: the jobs' functions, forked before the parent
+    imported it), at nice 19."""
+    try:
+        os.nice(19)
+    except OSError:
+        pass
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+
+        import ancf.output  # noqa: F401
+    except Exception:                       # noqa: BLE001 (the job raises it, if it matters)
+        pass
+
+
 def _portable_warning(w):
     """(category, message, filename, lineno) of a caught warning, the category a UserWarning
     if it cannot make the way through a pipe."""
@@ -147,11 +163,13 @@ def _portable_warning(w):
 
 class FigureProcess:
     """A forked process that imports Matplotlib while a run is prepared and its steps go on,
-    and then draws its figures side by side: the import takes 1.3–1.9 s on this VM (with
-    ancf.output), each of the loaded plate's two figures 0.7–1.1 s. `draw(jobs)` runs each
-    function(*args) of [(function, args)] there, once, and returns their results, or raises
-    the first one's exception. Without fork (Dask workers, not POSIX), from a model of more than
-    PROCESS_MAX_UNKNOWNS unknowns, or with the process gone, the figures are drawn in line."""
+    and then draws its figures side by side: the import takes 0.5–0.6 s alone (with
+    ancf.output), each of the loaded plate's two figures 0.15–0.2 s (bench/README.md, the
+    fourteenth session). `draw(jobs)` runs each function(*args) of [(function, args)] there,
+    once, and returns their results, or raises the first one's exception. Without fork (Dask
+    workers, not POSIX), from a model of more than PROCESS_MAX_UNKNOWNS unknowns, with the
+    process gone, or with its import not done FIGURE_IMPORT_WAIT_S after the figures are
+    wanted, the figures are drawn in line."""
 
     def __init__(self, model=None):
         """Forked at once: from this process as it is (`ancf run` does so before its imports, so
@@ -165,14 +183,18 @@ class FigureProcess:
         answers = None
         if self._conn is not None:
             try:
-                self._conn.send(list(jobs))
-                answers = self._conn.recv()
+                # Its import at nice 19 ends long before a run on idle cores; on cores that
+                # other programs keep busy it hardly moves, and an import in line is quicker.
+                if self._conn.poll(FIGURE_IMPORT_WAIT_S):
+                    self._conn.recv()       # ("ready",)
+                    self._conn.send(list(jobs))
+                    answers = self._conn.recv()
             except (EOFError, OSError):     # gone (killed, out of memory): in line
                 answers = None
             except BaseException:           # (Ctrl-C while it draws: ended at once)
                 self.close()
                 raise
-            self.close(wait=True)
+            self.close(wait=answers is not None)    # (still importing: ended at once)
         if answers is None:
             return in_line(jobs)
         for _, _, caught in answers:

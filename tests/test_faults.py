@@ -268,6 +268,40 @@ def test_the_figures_are_drawn_in_line_when_their_process_is_gone(tmp_path, monk
     assert (tmp_path / "o" / "displacements.png").stat().st_size > 10_000
 
 
+def where_and_how_nice():
+    return os.getpid(), os.nice(0)
+
+
+def test_the_figures_are_drawn_in_line_when_their_process_has_not_imported_in_time(monkeypatch):
+    # On cores that other programs keep busy the import at nice 19 hardly moves (the loaded
+    # plate's command took 72 s beside two busy loops): FIGURE_IMPORT_WAIT_S after the figures
+    # are wanted they are drawn in line, and the process, still importing, is ended at once.
+    monkeypatch.setattr(ancf.workers, "_import_for_figures", lambda: time.sleep(60))
+    monkeypatch.setattr(ancf.workers, "FIGURE_IMPORT_WAIT_S", 0.3)
+    figures = ancf.workers.FigureProcess()
+    process = figures._process
+    t0 = time.perf_counter()
+    assert figures.draw([(where_and_how_nice, ())] * 2) == [(os.getpid(), os.nice(0))] * 2
+    assert time.perf_counter() - t0 < 10
+    assert not process.is_alive() and figure_processes() == []
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="a thread's own nice value is Linux's")
+def test_the_figure_process_imports_at_nice_19_and_draws_at_the_commands_priority():
+    # The import runs beside the steps and takes what they leave; the figures are drawn after
+    # the run, which waits for them, so they keep the command's priority.
+    import threading
+    seen = []
+    importer = threading.Thread(target=lambda: (ancf.workers._import_for_figures(), seen.append(os.nice(0))))
+    importer.start()
+    importer.join()
+    assert seen == [min(19, os.nice(0) + 19)]
+    figures = ancf.workers.FigureProcess()
+    (a, nice_a), (b, nice_b) = figures.draw([(where_and_how_nice, ())] * 2)
+    assert os.getpid() not in (a, b) and a != b
+    assert nice_a == nice_b == os.nice(0)
+
+
 def figure_processes():
     return [p for p in ancf.workers.multiprocessing.active_children() if p.name == "ancf-figures"]
 
