@@ -2,6 +2,7 @@
 
     python bench/bench_run.py                 # 10 interleaved rounds of each variant (3 min)
     python bench/bench_run.py --rounds 20
+    python bench/bench_run.py --busy 2 --rounds 3   # beside two busy loops: the figure process (5 min)
 
 Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
 frames off; figures off with the VTK writer forked from the run itself (as before
@@ -10,7 +11,10 @@ message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as befor
 defaults with the VTK writer forked before the command's imports, beside the figure process
 (as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), and
 with the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every
-module). Each run calls ancf.cli.console, as the `ancf` command does. Each run's
+module). With --busy N, N busy loops run beside (other programs on the cores) and the
+variants are the defaults and the figure process as before 2026-12-24's evening: all of
+it at nice 19 (its drawing too), and waited for however long its import takes. Each run
+calls ancf.cli.console, as the `ancf` command does. Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
 the simulated 2 s over the median (faster than real time).
@@ -42,6 +46,23 @@ EARLY = ("import ancf.workers as w\n"
          "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
 
 
+NICE = ("import multiprocessing, os\n"
+        "import ancf.workers as w\n"
+        "w.FIGURE_IMPORT_WAIT_S = None\n"
+        "_in_child = w.in_child\n"
+        "def in_child(end):\n"
+        "    _in_child(end)\n"
+        "    if multiprocessing.current_process().name == 'ancf-figures':\n"
+        "        os.nice(19)\n"
+        "w.in_child = in_child\n")
+
+
+def busy_variants(folder):
+    path = folder / "defaults.toml"
+    path.write_text(Path(load_case("loaded_plate").source).read_text())
+    return {"defaults": (path, ""), "defaults, the figure process at nice 19 throughout, waited for": (path, NICE)}
+
+
 def variants(folder):
     text = Path(load_case("loaded_plate").source).read_text()
     cases = {}
@@ -68,15 +89,22 @@ def run_once(path, prelude, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=10)
+    ap.add_argument("--busy", type=int, default=0, help="busy loops beside the runs")
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        cases = variants(folder)
-        times = {name: [] for name in cases}
-        for _ in range(args.rounds):
-            for name, (path, prelude) in cases.items():
-                times[name].append(run_once(path, prelude, folder / "out"))
-    print(f"{args.rounds} rounds, interleaved; wall_time_s of the summary and the whole process (s)\n")
+    loops = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.busy)]
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            folder = Path(tmp)
+            cases = busy_variants(folder) if args.busy else variants(folder)
+            times = {name: [] for name in cases}
+            for _ in range(args.rounds):
+                for name, (path, prelude) in cases.items():
+                    times[name].append(run_once(path, prelude, folder / "out"))
+    finally:
+        for loop in loops:
+            loop.kill()
+    beside = f", {args.busy} busy loops beside" if args.busy else ""
+    print(f"{args.rounds} rounds, interleaved{beside}; wall_time_s of the summary and the whole process (s)\n")
     print("| variant | wall_time_s median | min | × real time (median) | whole process median |")
     print("|---|---|---|---|---|")
     for name, runs in times.items():
