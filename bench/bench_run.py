@@ -3,6 +3,7 @@
     python bench/bench_run.py                 # 10 interleaved rounds of each variant (3 min)
     python bench/bench_run.py --rounds 20
     python bench/bench_run.py --busy 2 --rounds 3   # beside two busy loops: the figure process (5 min)
+    python bench/bench_run.py --api --rounds 16     # through the Python API, ancf.run(case) (3 min)
 
 Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
 frames off; figures off with the VTK writer forked from the run itself (as before
@@ -13,7 +14,12 @@ defaults with the VTK writer forked before the command's imports, beside the fig
 with the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every
 module). With --busy N, N busy loops run beside (other programs on the cores) and the
 variants are the defaults and the figure process as before 2026-12-24's evening: all of
-it at nice 19 (its drawing too), and waited for however long its import takes. Each run
+it at nice 19 (its drawing too), and waited for however long its import takes. With --api
+each run calls ancf.run(case) in a fresh Python, where NumPy's BLAS has a thread a core (which
+`ancf run` sets to one before NumPy loads); the variants are the defaults, figures off,
+figures off with BLAS limited to one thread only around the steps (as before 2026-12-25:
+the initial accelerations and the forks on two threads), and figures off with one BLAS
+thread from the environment (OPENBLAS_NUM_THREADS=1, as `ancf run`). Otherwise each run
 calls ancf.cli.console, as the `ancf` command does. Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
@@ -57,6 +63,29 @@ NICE = ("import multiprocessing, os\n"
         "w.in_child = in_child\n")
 
 
+# simulate as before 2026-12-25: BLAS on one thread only around the steps' loop
+AROUND_THE_STEPS = ("import contextlib\n"
+                    "import ancf.commands as c\n"
+                    "_limit, _signals = c.single_thread_blas, c.step_signals\n"
+                    "@contextlib.contextmanager\n"
+                    "def step_signals():\n"
+                    "    with _limit(), _signals() as stop:\n"
+                    "        yield stop\n"
+                    "c.single_thread_blas, c.step_signals = contextlib.nullcontext, step_signals\n")
+
+
+def api_variants(folder):
+    text = Path(load_case("loaded_plate").source).read_text()
+    defaults, no_plot = folder / "defaults.toml", folder / "no_plot.toml"
+    defaults.write_text(text)
+    no_plot.write_text(text.replace("[output]\n", "[output]\nplot = false\n"))
+    one = "import os\nos.environ['OPENBLAS_NUM_THREADS'] = os.environ['MKL_NUM_THREADS'] = '1'\n"
+    return {"Python API, defaults": (defaults, API), "Python API, plot = false": (no_plot, API),
+            "Python API, plot = false, BLAS on one thread only around the steps (as before)":
+                (no_plot, AROUND_THE_STEPS + API),
+            "Python API, plot = false, OPENBLAS_NUM_THREADS=1 (as `ancf run`)": (no_plot, one + API)}
+
+
 def busy_variants(folder):
     path = folder / "defaults.toml"
     path.write_text(Path(load_case("loaded_plate").source).read_text())
@@ -78,8 +107,14 @@ def variants(folder):
     return cases
 
 
+API = "import ancf\nancf.run(ancf.load_case(__PATH__), __OUT__, progress=False)\n"     # (a prelude's last line)
+
+
 def run_once(path, prelude, out):
-    code = prelude + f"from ancf.cli import console\nconsole(['run', {str(path)!r}, '--quiet', '--out', {str(out)!r}])\n"
+    if prelude.endswith(API):
+        code = prelude.replace("__PATH__", repr(str(path))).replace("__OUT__", repr(str(out)))
+    else:
+        code = prelude + f"from ancf.cli import console\nconsole(['run', {str(path)!r}, '--quiet', '--out', {str(out)!r}])\n"
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     whole = time.perf_counter() - t0
@@ -90,12 +125,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=10)
     ap.add_argument("--busy", type=int, default=0, help="busy loops beside the runs")
+    ap.add_argument("--api", action="store_true", help="through the Python API, ancf.run(case)")
     args = ap.parse_args()
     loops = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.busy)]
     try:
         with tempfile.TemporaryDirectory() as tmp:
             folder = Path(tmp)
-            cases = busy_variants(folder) if args.busy else variants(folder)
+            cases = (busy_variants(folder) if args.busy else api_variants(folder) if args.api
+                     else variants(folder))
             times = {name: [] for name in cases}
             for _ in range(args.rounds):
                 for name, (path, prelude) in cases.items():

@@ -166,6 +166,18 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     it after its imports, before the model), with `case` (whose model this is), else the frames' writer is
     forked from this process; ended at once without frames.
     """
+    # BLAS on one thread from the start, not only around the steps: the initial accelerations'
+    # dense factorisation on two threads, and the limit set after a fork of the VTK writer or
+    # the figure process (OpenBLAS ends its workers at a fork and starts them again at its next
+    # call), each left a worker spinning ~0.1 s on the other core beside the writer
+    # (bench/README.md, fifteenth session). `ancf run` says one thread before NumPy loads.
+    with single_thread_blas():
+        return _simulate(model, solver, output_points, out, vtk_every, every, plot, progress, title,
+                         summary, fields, case, start, figures, writer)
+
+
+def _simulate(model, solver, output_points, out, vtk_every, every, plot, progress, title, summary,
+              fields, case, start, figures, writer):
     share, cap = solver.truncation_share
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
                        solver.step_tol, solver.max_iter, newton_share=share, newton_cap=cap)
@@ -232,7 +244,7 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
                 bar.update(new.t - bar.n if control else steps)
             return stop.signum is not None     # SIGINT / SIGTERM: the files end at this step
 
-        with single_thread_blas(), step_signals() as stop:
+        with step_signals() as stop:
             h = state.h_next or solver.dt     # a resumed error-controlled run goes on with its step
             while state.t < solver.t_end * (1 - 1e-12) if control else n < n_steps:
                 failed = redo = None

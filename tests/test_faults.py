@@ -1,6 +1,7 @@
 """Faults around real runs, through the command line: signals, shared and unusable output
 folders, a full disk, warnings, many output points, generate without SymPy."""
 import csv
+import dataclasses
 import json
 import os
 import resource
@@ -300,6 +301,39 @@ def test_the_figure_process_imports_at_nice_19_and_draws_at_the_commands_priorit
     (a, nice_a), (b, nice_b) = figures.draw([(where_and_how_nice, ())] * 2)
     assert os.getpid() not in (a, b) and a != b
     assert nice_a == nice_b == os.nice(0)
+
+
+def test_a_run_has_blas_on_one_thread_from_its_start_through_its_forks(tmp_path, monkeypatch):
+    # With two BLAS threads, the initial accelerations' dense factorisation, and a change of
+    # the thread count after a fork (OpenBLAS ends its workers at a fork and starts them at
+    # the next), each left a worker spinning ~0.1 s on the other core beside the VTK writer:
+    # the loaded plate through the Python API took 0.53 s, now 0.38-0.40 s (bench/README.md).
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    from ancf import dynamic
+    for name in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.delenv(name, raising=False)
+
+    def blas_threads():
+        return max(i["num_threads"] for i in threadpoolctl.threadpool_info() if i["user_api"] == "blas")
+    seen = []
+
+    def noting(label, function):
+        def noted(*args, **kwargs):
+            seen.append((label, blas_threads()))
+            return function(*args, **kwargs)
+        return noted
+    monkeypatch.setattr(dynamic.Integrator, "initial_state", noting("initial state", dynamic.Integrator.initial_state))
+    monkeypatch.setattr(ancf.workers, "fork", noting("fork", ancf.workers.fork))
+    case = load_case("loaded_plate")
+    case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.02),
+                               output=dataclasses.replace(case.output, vtk_every=5))
+    with threadpoolctl.threadpool_limits(limits=2, user_api="blas"):
+        if blas_threads() < 2:
+            pytest.skip("BLAS has one thread here")
+        summary = run(case, tmp_path / "o", progress=False)
+        assert blas_threads() == 2          # (given back after the run)
+    assert summary["status"] == "ok" and len(list((tmp_path / "o" / "vtk").glob("plate_*.vtu"))) == 3
+    assert sorted(seen) == [("fork", 1), ("fork", 1), ("initial state", 1)]     # figures, VTK writer
 
 
 def figure_processes():
