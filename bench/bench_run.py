@@ -10,17 +10,23 @@ frames off; figures off with the VTK writer forked from the run itself (as befor
 2026-12-21: `ancf.workers.WriterProcess` replaced by one that is never there), and with a
 message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as before); and the
 defaults with the VTK writer forked before the command's imports, beside the figure process
-(as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), and
-with the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every
-module). With --busy N, N busy loops run beside (other programs on the cores) and the
-variants are the defaults and the figure process as before 2026-12-24's evening: all of
-it at nice 19 (its drawing too), and waited for however long its import takes. With --api
-each run calls ancf.run(case) in a fresh Python, where NumPy's BLAS has a thread a core (which
-`ancf run` sets to one before NumPy loads); the variants are the defaults, figures off,
-figures off with BLAS limited to one thread only around the steps (as before 2026-12-25:
-the initial accelerations and the forks on two threads), and figures off with one BLAS
-thread from the environment (OPENBLAS_NUM_THREADS=1, as `ancf run`). Otherwise each run
-calls ancf.cli.console, as the `ancf` command does. Each run's
+(as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), with
+the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every module),
+and with the figure process's import at nice 19 only (as before 2026-12-25: not in the idle
+scheduling class as well).
+
+With --busy N, N busy loops run beside (other programs on the cores), and the variants are
+the defaults and the figure process as before 2026-12-24's evening: all of it at nice 19
+(its drawing too), and waited for however long its import takes.
+
+With --api each run calls ancf.run(case) in a fresh Python, where NumPy's BLAS has a thread
+a core (`ancf run` sets one before NumPy loads). The variants are the defaults, and with the
+figures' import at nice 19 only; figures off; figures off with BLAS limited to one thread
+only around the steps (as before 2026-12-25: the initial accelerations and the forks on
+two threads); and figures off with one BLAS thread from the environment
+(OPENBLAS_NUM_THREADS=1, as `ancf run`).
+
+Otherwise each run calls ancf.cli.console, as the `ancf` command does. Each run's
 `wall_time_s` (its summary: the steps, rows and frames, not the imports before nor the
 figures after) and the process's whole wall time; medians and minima over the rounds, and
 the simulated 2 s over the median (faster than real time).
@@ -52,6 +58,9 @@ EARLY = ("import ancf.workers as w\n"
          "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
 
 
+# the figure process's import at nice 19 only, as before 2026-12-25 (not in the idle class)
+NICE_ONLY = "import os\ndel os.SCHED_IDLE\n"
+
 NICE = ("import multiprocessing, os\n"
         "import ancf.workers as w\n"
         "w.FIGURE_IMPORT_WAIT_S = None\n"
@@ -80,7 +89,9 @@ def api_variants(folder):
     defaults.write_text(text)
     no_plot.write_text(text.replace("[output]\n", "[output]\nplot = false\n"))
     one = "import os\nos.environ['OPENBLAS_NUM_THREADS'] = os.environ['MKL_NUM_THREADS'] = '1'\n"
-    return {"Python API, defaults": (defaults, API), "Python API, plot = false": (no_plot, API),
+    return {"Python API, defaults": (defaults, API),
+            "Python API, defaults, the figures' import at nice 19 only (as before)": (defaults, NICE_ONLY + API),
+            "Python API, plot = false": (no_plot, API),
             "Python API, plot = false, BLAS on one thread only around the steps (as before)":
                 (no_plot, AROUND_THE_STEPS + API),
             "Python API, plot = false, OPENBLAS_NUM_THREADS=1 (as `ancf run`)": (no_plot, one + API)}
@@ -104,6 +115,7 @@ def variants(folder):
     cases["plot = false, a message a frame"] = (cases["plot = false"][0], ONE)
     cases["defaults, writer forked before the imports"] = (cases["defaults"][0], EARLY)
     cases["defaults, the interpreter's teardown at exit"] = (cases["defaults"][0], TEARDOWN)
+    cases["defaults, the figures' import at nice 19 only"] = (cases["defaults"][0], NICE_ONLY)
     return cases
 
 

@@ -270,7 +270,8 @@ def test_the_figures_are_drawn_in_line_when_their_process_is_gone(tmp_path, monk
 
 
 def where_and_how_nice():
-    return os.getpid(), os.nice(0)
+    """(process, nice value, scheduling class) of the calling thread."""
+    return os.getpid(), os.nice(0), os.sched_getscheduler(0) if hasattr(os, "sched_getscheduler") else None
 
 
 def test_the_figures_are_drawn_in_line_when_their_process_has_not_imported_in_time(monkeypatch):
@@ -282,25 +283,27 @@ def test_the_figures_are_drawn_in_line_when_their_process_has_not_imported_in_ti
     figures = ancf.workers.FigureProcess()
     process = figures._process
     t0 = time.perf_counter()
-    assert figures.draw([(where_and_how_nice, ())] * 2) == [(os.getpid(), os.nice(0))] * 2
+    assert figures.draw([(where_and_how_nice, ())] * 2) == [where_and_how_nice()] * 2
     assert time.perf_counter() - t0 < 10
     assert not process.is_alive() and figure_processes() == []
 
 
-@pytest.mark.skipif(sys.platform != "linux", reason="a thread's own nice value is Linux's")
-def test_the_figure_process_imports_at_nice_19_and_draws_at_the_commands_priority():
-    # The import runs beside the steps and takes what they leave; the figures are drawn after
-    # the run, which waits for them, so they keep the command's priority.
+@pytest.mark.skipif(sys.platform != "linux", reason="a thread's own priority is Linux's")
+def test_the_figure_process_imports_at_idle_priority_and_draws_at_the_commands():
+    # The import runs beside the steps and takes what they leave (nice 19, the idle class: the
+    # VTK writer is woken on its core, not the steps'); the figures are drawn after the run,
+    # which waits for them, so they keep the command's priority.
     import threading
     seen = []
-    importer = threading.Thread(target=lambda: (ancf.workers._import_for_figures(), seen.append(os.nice(0))))
+    importer = threading.Thread(target=lambda: (ancf.workers._import_for_figures(),
+                                                seen.append((os.nice(0), os.sched_getscheduler(0)))))
     importer.start()
     importer.join()
-    assert seen == [min(19, os.nice(0) + 19)]
+    assert seen == [(min(19, os.nice(0) + 19), os.SCHED_IDLE)]
     figures = ancf.workers.FigureProcess()
-    (a, nice_a), (b, nice_b) = figures.draw([(where_and_how_nice, ())] * 2)
+    (a, *how_a), (b, *how_b) = figures.draw([(where_and_how_nice, ())] * 2)
     assert os.getpid() not in (a, b) and a != b
-    assert nice_a == nice_b == os.nice(0)
+    assert how_a == how_b == list(where_and_how_nice()[1:])
 
 
 def test_a_run_has_blas_on_one_thread_from_its_start_through_its_forks(tmp_path, monkeypatch):
