@@ -12,8 +12,9 @@ message to the writer for each frame (ancf.output.FRAMES_A_MESSAGE = 1, as befor
 defaults with the VTK writer forked before the command's imports, beside the figure process
 (as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), with
 the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every module),
-and with the figure process's import at nice 19 only (as before 2026-12-25: not in the idle
-scheduling class as well).
+with the figure process's import at nice 19 only (as before 2026-12-25: not in the idle
+scheduling class as well), and with a batch's frames sent by the rule for single frames (as
+before 2026-12-25: partly with the next batch's).
 
 With --busy N, N busy loops run beside (other programs on the cores), and the variants are
 the defaults and the figure process as before 2026-12-24's evening: all of it at nice 19
@@ -57,6 +58,13 @@ EARLY = ("import ancf.workers as w\n"
          "_figures, _writer = w.FigureProcess(), w.WriterProcess()\n"
          "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
 
+
+# a batch's frames sent by the rule for single frames, as before 2026-12-25 (partly with the next batch's)
+SINGLE_RULE = ("import ancf.output as o\n"
+               "def frames(self, states):\n"
+               "    for t, u, v in states:\n"
+               "        self.frame(t, u, v)\n"
+               "o.Recorder.frames = frames\n")
 
 # the figure process's import at nice 19 only, as before 2026-12-25 (not in the idle class)
 NICE_ONLY = "import os\ndel os.SCHED_IDLE\n"
@@ -116,6 +124,7 @@ def variants(folder):
     cases["defaults, writer forked before the imports"] = (cases["defaults"][0], EARLY)
     cases["defaults, the interpreter's teardown at exit"] = (cases["defaults"][0], TEARDOWN)
     cases["defaults, the figures' import at nice 19 only"] = (cases["defaults"][0], NICE_ONLY)
+    cases["defaults, a batch's frames by the single-frame rule"] = (cases["defaults"][0], SINGLE_RULE)
     return cases
 
 

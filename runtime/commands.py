@@ -145,9 +145,8 @@ class Batches:
         self.rec.record_rows(rows, self.states)
         if vtk:
             m = self.integ.model.n
-            for k, row, q in zip(steps, rows, self.states):
-                if k % vtk == 0:
-                    self.rec.frame(row[0], q[:m], q[m:])
+            self.rec.frames([(row[0], q[:m], q[m:]) for k, row, q in zip(steps, rows, self.states)
+                             if k % vtk == 0])
         n += done
         return state, done, failed, bool(written) and steps[-1] == n, h, redo
 

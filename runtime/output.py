@@ -216,11 +216,13 @@ class VTKSeries:
             # writes to pages the child shares), which a WriterProcess forked first saves.
             self._start()
 
-    def write(self, t, x, v=None, q=None):
+    def write(self, t, x, v=None, q=None, hold=False):
         """A frame at time t of global coordinates x; v: the system velocities (for the
-        "velocity" field); q: the system coordinates (for the bodies' block)."""
+        "velocity" field); q: the system coordinates (for the bodies' block); hold: kept for
+        hand_over() to send (a batch's frames, in one message)."""
         # (the writer's answers are read when a message goes: a poll costs as much as a send)
-        due = len(self._outbox) + 1 >= FRAMES_A_MESSAGE or time.perf_counter() - self._sent >= GROUP_S
+        due = not hold and (len(self._outbox) + 1 >= FRAMES_A_MESSAGE
+                            or time.perf_counter() - self._sent >= GROUP_S)
         if due:
             self._collect()
         self._raise()
@@ -246,6 +248,15 @@ class VTKSeries:
         self._raise()                       # (the writer may have ended meanwhile)
         self._outbox.append(item)
         if due:
+            self._send_or_raise()
+
+    def hand_over(self):
+        """The frames held since the last message, to the writer now, in one message. (A
+        batch's frames, sent by the rule for single frames, went partly with the next batch's,
+        and the loaded plate's run ended waiting for 17 frames, not 8: bench/README.md.)"""
+        if self._outbox and self._conn is not None:
+            self._collect()
+            self._raise()
             self._send_or_raise()
 
     def _send(self):
@@ -561,6 +572,12 @@ class Recorder:
     def frame(self, t, u, v=None):
         """A VTK frame of the state (u, v) at t (record writes one every vtk_every steps)."""
         self.vtk.write(t, self.model.full(u), v, u)
+
+    def frames(self, states):
+        """VTK frames of a batch's states [(t, u, v)], handed to the writer together at once."""
+        for t, u, v in states:
+            self.vtk.write(t, self.model.full(u), v, u, hold=True)
+        self.vtk.hand_over()
 
     def flush(self):
         """Every row recorded so far onto the disk (the OS's, not synced)."""

@@ -10,7 +10,7 @@ import pytest
 from ancf import dynamic
 from ancf.case import load_case
 from ancf.commands import Batches, run
-from ancf.output import FRAMES_A_MESSAGE
+from ancf.output import FRAMES_A_MESSAGE, VTKSeries
 from ancf.solvers import SimulationError
 
 
@@ -81,6 +81,34 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
     assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
+
+
+def test_a_batchs_frames_go_to_the_writer_in_one_message_at_its_end(tmp_path, monkeypatch):
+    # So the run's end waits for its last batch's frames alone. (Sent by the rule for single
+    # frames, a batch's frames went partly with the next batch's: the loaded plate's end
+    # waited for 17 frames instead of 8.)
+    events = []
+    send, run_batch = VTKSeries._send, Batches.run
+
+    def spy_send(self):
+        events.append(len(self._outbox))
+        send(self)
+
+    def spy_run(self, state, n, end, h):
+        out = run_batch(self, state, n, end, h)
+        events.append((n, out[1]))
+        return out
+    monkeypatch.setattr(VTKSeries, "_send", spy_send)
+    monkeypatch.setattr(Batches, "run", spy_run)
+    monkeypatch.setattr(Batches, "BATCH_S", 60.0)
+    summary = run(loaded_plate(), tmp_path / "o", progress=False)
+    assert summary["status"] == "ok"
+    batches = [e for e in events if isinstance(e, tuple)]
+    expected = [1]                          # the frame at t = 0, before the steps
+    for n, done in batches:
+        frames = sum((n + k) % 7 == 0 for k in range(1, done + 1))
+        expected += ([frames] if frames else []) + [(n, done)]
+    assert events == expected and len(batches) == 3     # (nothing left for the end: step 100 has none)
 
 
 def test_a_step_that_fails_in_a_batch_is_halved_as_a_single_step_is(tmp_path, monkeypatch):
