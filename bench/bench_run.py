@@ -69,7 +69,7 @@ SINGLE_RULE = ("import ancf.output as o\n"
 # the figure process's import at nice 19 only, as before 2026-12-25 (not in the idle class)
 NICE_ONLY = "import os\ndel os.SCHED_IDLE\n"
 
-NICE = ("import multiprocessing, os\n"
+NICE = (NICE_ONLY + "import multiprocessing\n"
         "import ancf.workers as w\n"
         "w.FIGURE_IMPORT_WAIT_S = None\n"
         "_in_child = w.in_child\n"
@@ -145,8 +145,9 @@ def run_once(path, prelude, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=10)
-    ap.add_argument("--busy", type=int, default=0, help="busy loops beside the runs")
-    ap.add_argument("--api", action="store_true", help="through the Python API, ancf.run(case)")
+    which = ap.add_mutually_exclusive_group()
+    which.add_argument("--busy", type=int, default=0, help="busy loops beside the runs")
+    which.add_argument("--api", action="store_true", help="through the Python API, ancf.run(case)")
     args = ap.parse_args()
     loops = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.busy)]
     try:

@@ -105,9 +105,10 @@ def _collection_rows(t, names):
 # twelfth session.) What is in flight stays bounded in bytes: this process holds the next
 # message's frames and the pipe's buffer the rest, until the writer reads them.
 FRAMES_AHEAD = 64
-# Frames that come within GROUP_S of the last message to the writer wait to go with the next
-# (at most FRAMES_A_MESSAGE in one): each message wakes the writer on the other core, and cost
-# the run 0.25 ms of its own (the loaded plate: 101 frames, 4 ms apart).
+# Single frames (steps in Python) that come within GROUP_S of the last message to the writer
+# wait to go with the next (at most FRAMES_A_MESSAGE in one): each message wakes the writer on
+# the other core, and cost the run 0.25 ms of its own (the loaded plate: 101 frames, 4 ms
+# apart). A compiled batch's frames go in one message at its end (Recorder.frames).
 GROUP_S, FRAMES_A_MESSAGE = 0.025, 8
 
 

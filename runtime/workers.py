@@ -113,10 +113,10 @@ def _figure_worker(conn, parent_end):
     fork of this process), and their answers sent back, each with the warnings it raised (the
     parent raises them again, so that they are counted as in line)."""
     in_child(parent_end)
-    # The import runs in a thread of its own at the lowest priority (on Linux a thread's own):
-    # it takes what the steps and the VTK writer leave of the cores. This thread draws, at
-    # the command's priority: the run is over by then and waits for the figures, so on a core
-    # that other programs keep busy they are not held up at that priority (bench/README.md).
+    # The import runs in a thread of its own at the lowest priority (_import_for_figures): it
+    # takes what the steps and the VTK writer leave of the cores. This thread draws, at the
+    # command's priority: the run is over by then and waits for the figures, so on a core that
+    # other programs keep busy they are not held up at that priority (bench/README.md).
     importer = threading.Thread(target=_import_for_figures, name="ancf-figures-import")
     importer.start()
     importer.join()
@@ -140,20 +140,19 @@ def _figure_worker(conn, parent_end):
 
 def _import_for_figures():
     """Matplotlib's import (and ancf.output's: the jobs' functions, forked before the parent
-    imported it), at nice 19 and, where there is one, in the idle scheduling class: the
-    scheduler counts a core that runs only such threads as free, and wakes the VTK writer
-    there rather than on the steps' core. Through the Python API, whose run begins as this
-    import does, the loaded plate took 0.47 s at nice 19 alone, 0.32 s so (bench/README.md);
-    when it starves on cores that other programs keep busy, the figures are drawn in line
-    after FIGURE_IMPORT_WAIT_S."""
-    try:
-        os.nice(19)
-    except OSError:
-        pass
-    try:
-        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))   # (0: this thread, on Linux)
-    except (AttributeError, OSError):
-        pass
+    imported it), on Linux at nice 19 and in the idle scheduling class, both this thread's
+    own (elsewhere nice would lower the whole process, its drawing too). The scheduler counts
+    a core that runs only idle-class threads as free, and wakes the VTK writer there rather
+    than on the steps' core: through the Python API, whose run begins as this import does,
+    the loaded plate took 0.47 s at nice 19 alone, 0.32 s so (bench/README.md). Where it
+    starves, on cores that other programs keep busy, the figures are drawn in line after
+    FIGURE_IMPORT_WAIT_S."""
+    if sys.platform.startswith("linux"):
+        try:
+            os.nice(19)
+            os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))   # (0: this thread)
+        except (AttributeError, OSError):
+            pass
     try:
         import matplotlib
         matplotlib.use("Agg")

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from ancf import dynamic
+from ancf import dynamic, workers
 from ancf.case import load_case
 from ancf.commands import Batches, run
 from ancf.output import FRAMES_A_MESSAGE, VTKSeries
@@ -83,6 +83,7 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
 
 
+@pytest.mark.skipif(not workers.can_fork(), reason="the frames are written in line without fork")
 def test_a_batchs_frames_go_to_the_writer_in_one_message_at_its_end(tmp_path, monkeypatch):
     # So the run's end waits for its last batch's frames alone. (Sent by the rule for single
     # frames, a batch's frames went partly with the next batch's: the loaded plate's end

@@ -224,6 +224,13 @@ def note_where(monkeypatch):
     monkeypatch.setattr(ancf.output, "trajectory_figure", trajectory_where)
 
 
+def patient_figures(monkeypatch):
+    """The figure process given a minute for its import (not FIGURE_IMPORT_WAIT_S): on a
+    loaded machine, or with Matplotlib's font cache to build, it may take more than 1 s, and
+    the figures would be drawn in line."""
+    monkeypatch.setattr(ancf.workers, "FIGURE_IMPORT_WAIT_S", 60.0)
+
+
 def drawn_by(out):
     return [int((out / f"drawn_by_{name}").read_text()) for name in ("displacements", "trajectory")]
 
@@ -232,6 +239,7 @@ def test_the_figures_are_drawn_by_processes_of_their_own_as_in_line(tmp_path, mo
     # Matplotlib's import (1 s) runs in a process beside the steps, which then draws the two
     # figures side by side (one in a fork of itself); where there is no fork they are drawn
     # in line, the same to the byte.
+    patient_figures(monkeypatch)
     note_where(monkeypatch)
     run(parse_case(tomllib.loads(SHORT)), tmp_path / "p", progress=False)
     monkeypatch.setattr(ancf.workers, "can_fork", lambda: False)
@@ -289,11 +297,12 @@ def test_the_figures_are_drawn_in_line_when_their_process_has_not_imported_in_ti
 
 
 @pytest.mark.skipif(sys.platform != "linux", reason="a thread's own priority is Linux's")
-def test_the_figure_process_imports_at_idle_priority_and_draws_at_the_commands():
+def test_the_figure_process_imports_at_idle_priority_and_draws_at_the_commands(monkeypatch):
     # The import runs beside the steps and takes what they leave (nice 19, the idle class: the
     # VTK writer is woken on its core, not the steps'); the figures are drawn after the run,
     # which waits for them, so they keep the command's priority.
     import threading
+    patient_figures(monkeypatch)
     seen = []
     importer = threading.Thread(target=lambda: (ancf.workers._import_for_figures(),
                                                 seen.append((os.nice(0), os.sched_getscheduler(0)))))
@@ -310,7 +319,9 @@ def test_a_run_has_blas_on_one_thread_from_its_start_through_its_forks(tmp_path,
     # With two BLAS threads, the initial accelerations' dense factorisation, and a change of
     # the thread count after a fork (OpenBLAS ends its workers at a fork and starts them at
     # the next), each left a worker spinning ~0.1 s on the other core beside the VTK writer:
-    # the loaded plate through the Python API took 0.53 s, now 0.38-0.40 s (bench/README.md).
+    # the loaded plate through the Python API took 0.46 s, now 0.38 s (bench_run.py --api).
+    # Checked here: BLAS has one thread when the initial state is computed and when each
+    # process is forked (the child inherits it).
     threadpoolctl = pytest.importorskip("threadpoolctl")
     from ancf import dynamic
     for name in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -352,6 +363,7 @@ def test_ancf_run_forks_its_figure_process_first_and_draws_through_it(tmp_path, 
         made.append(model)
         real_init(self, model)
     monkeypatch.setattr(ancf.workers.FigureProcess, "__init__", noted)
+    patient_figures(monkeypatch)
     note_where(monkeypatch)
     assert main(["run", str(case_file(tmp_path, "short.toml", SHORT)), "--out", str(tmp_path / "o"),
                  "--quiet"]) == 0
