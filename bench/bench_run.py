@@ -63,7 +63,7 @@ EARLY = ("import ancf.workers as w\n"
 SINGLE_RULE = ("import ancf.output as o\n"
                "def frames(self, states):\n"
                "    for t, u, v in states:\n"
-               "        self.frame(t, u, v)\n"
+               "        self.vtk.write(t, self.model.full(u), v, u)\n"
                "o.Recorder.frames = frames\n")
 
 # the figure process's import at nice 19 only, as before 2026-12-25 (not in the idle class)
@@ -81,14 +81,16 @@ NICE = (NICE_ONLY + "import multiprocessing\n"
 
 
 # simulate as before 2026-12-25: BLAS on one thread only around the steps' loop
+# (simulate's limit, ancf.solvers.on_one_blas_thread, taken off; one put around the loop)
 AROUND_THE_STEPS = ("import contextlib\n"
                     "import ancf.commands as c\n"
-                    "_limit, _signals = c.single_thread_blas, c.step_signals\n"
+                    "import ancf.solvers as s\n"
+                    "_limit, _signals = s.single_thread_blas, c.step_signals\n"
                     "@contextlib.contextmanager\n"
                     "def step_signals():\n"
                     "    with _limit(), _signals() as stop:\n"
                     "        yield stop\n"
-                    "c.single_thread_blas, c.step_signals = contextlib.nullcontext, step_signals\n")
+                    "s.single_thread_blas, c.step_signals = contextlib.nullcontext, step_signals\n")
 
 
 def api_variants(folder):

@@ -19,7 +19,7 @@ from ancf.output import (
     point_records,
     write_summary,
 )
-from ancf.solvers import SimulationError, natural_modes, single_thread_blas, solve_static
+from ancf.solvers import SimulationError, natural_modes, on_one_blas_thread, single_thread_blas, solve_static
 from ancf.workers import FigureProcess
 
 
@@ -151,6 +151,12 @@ class Batches:
         return state, done, failed, bool(written) and steps[-1] == n, h, redo
 
 
+# BLAS on one thread from the start, not only around the steps: the initial accelerations'
+# dense factorisation on two threads, and the limit set after a fork of the VTK writer or the
+# figure process (OpenBLAS ends its workers at a fork and starts them again at its next call),
+# each left a worker spinning ~0.1 s on the other core beside the writer (bench/README.md,
+# fifteenth session). `ancf run` says one thread before NumPy loads.
+@on_one_blas_thread
 def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot=True,
              progress=True, title="", summary=None, fields=(), case=None, start=None, figures=None,
              writer=None):
@@ -165,18 +171,6 @@ def simulate(model, solver, output_points, out="out", vtk_every=0, every=1, plot
     it after its imports, before the model), with `case` (whose model this is), else the frames' writer is
     forked from this process; ended at once without frames.
     """
-    # BLAS on one thread from the start, not only around the steps: the initial accelerations'
-    # dense factorisation on two threads, and the limit set after a fork of the VTK writer or
-    # the figure process (OpenBLAS ends its workers at a fork and starts them again at its next
-    # call), each left a worker spinning ~0.1 s on the other core beside the writer
-    # (bench/README.md, fifteenth session). `ancf run` says one thread before NumPy loads.
-    with single_thread_blas():
-        return _simulate(model, solver, output_points, out, vtk_every, every, plot, progress, title,
-                         summary, fields, case, start, figures, writer)
-
-
-def _simulate(model, solver, output_points, out, vtk_every, every, plot, progress, title, summary,
-              fields, case, start, figures, writer):
     share, cap = solver.truncation_share
     integ = Integrator(model, solver.dt, solver.rho_inf, solver.method, solver.newton,
                        solver.step_tol, solver.max_iter, newton_share=share, newton_cap=cap)

@@ -570,10 +570,6 @@ class Recorder:
         if time.perf_counter() - self._flushed > FLUSH_EVERY_S:
             self.flush()
 
-    def frame(self, t, u, v=None):
-        """A VTK frame of the state (u, v) at t (record writes one every vtk_every steps)."""
-        self.vtk.write(t, self.model.full(u), v, u)
-
     def frames(self, states):
         """VTK frames of a batch's states [(t, u, v)], handed to the writer together at once."""
         for t, u, v in states:

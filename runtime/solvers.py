@@ -1,4 +1,5 @@
 """Static (Newton with load steps), modal and shared linear-algebra pieces."""
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +30,15 @@ def single_thread_blas():
         return contextlib.nullcontext()
     from threadpoolctl import threadpool_limits
     return threadpool_limits(limits=1, user_api="blas")
+
+
+def on_one_blas_thread(function):
+    """function, run inside single_thread_blas()."""
+    @functools.wraps(function)
+    def limited(*args, **kwargs):
+        with single_thread_blas():
+            return function(*args, **kwargs)
+    return limited
 
 
 DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is fastest
