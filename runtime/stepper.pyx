@@ -179,21 +179,62 @@ cdef int _factor_block(real* A, int ld, int n, double* X, double* row, real* L) 
     return 0
 
 
+# Columns of a block's update from which they are split in two parts, run on two threads
+# where there are two (the same two parts on one thread: the factor does not depend on the
+# threads). A narrower update is one syrk.
+cdef int SPLIT_UPDATE = 128
+
+
+cdef void _panel(const real* inv, real* work, real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
+    """Columns c0 ≤ j < c1 of a block's rows to the right, U₁₂ = U₁₁⁻ᵀA₁₂ (gemm, through work)."""
+    cdef int j, w = c1 - c0, nbk = BLOCK
+    cdef real zero = 0.0, plus = 1.0
+    cdef char nd = b'N'
+    if w <= 0:
+        return
+    for j in range(c0, c1):
+        memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(real))
+    if real is float:
+        sgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, &work[c0 * ib], &ib, &zero, &A12[c0 * ld], &ld)
+    else:
+        dgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, &work[c0 * ib], &ib, &zero, &A12[c0 * ld], &ld)
+
+
+cdef void _update(const real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
+    """Columns c0 ≤ j < c1 of the rank-ib update A₂₂ −= U₁₂ᵀU₁₂ (A₂₂ starts ib rows below
+    A₁₂): the rows above c0 by a gemm, the triangle by a syrk."""
+    cdef int w = c1 - c0
+    cdef real plus = 1.0, minus = -1.0
+    cdef char up = b'U'
+    cdef char tr = b'T'
+    cdef char nd = b'N'
+    cdef real* A22 = <real*> &A12[ib]
+    if w <= 0:
+        return
+    if c0 > 0:
+        if real is float:
+            sgemm(&tr, &nd, &c0, &w, &ib, &minus, A12, &ld, &A12[c0 * ld], &ld, &plus, &A22[c0 * ld], &ld)
+        else:
+            dgemm(&tr, &nd, &c0, &w, &ib, &minus, A12, &ld, &A12[c0 * ld], &ld, &plus, &A22[c0 * ld], &ld)
+    if real is float:
+        ssyrk(&up, &tr, &w, &ib, &minus, &A12[c0 * ld], &ld, &plus, &A22[c0 + c0 * ld], &ld)
+    else:
+        dsyrk(&up, &tr, &w, &ib, &minus, &A12[c0 * ld], &ld, &plus, &A22[c0 + c0 * ld], &ld)
+
+
 cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, real* inv,
-                        real* work) noexcept nogil:
+                        real* work, int threads) noexcept nogil:
     """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
     U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the
     rank-`block` update A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (syrk). U(i, j) is at
     U[i + j·ld], and at least block − 1 zero rows lie above the band (the pad), so that a
     block's rows are one dense matrix; the band's zeros in them stay zeros. U₁₂ is a product with U₁₁'s inverse (gemm), not trsm: OpenBLAS's trsm
     of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
-    which goes by blocks of 32 through a work array (bench/README.md). Returns LAPACK's info."""
-    cdef int j0, ib, w, j, info = 0, nbk = BLOCK
+    which goes by blocks of 32 through a work array (bench/README.md). A wide update
+    (SPLIT_UPDATE) is done in two parts of equal work, on `threads` threads (at most two):
+    OpenBLAS's own threads on these shapes made the step slower (bench/README.md). Returns LAPACK's info."""
+    cdef int j0, ib, w, info = 0, half, split, part
     cdef double row[BLOCK]
-    cdef real zero = 0.0, plus = 1.0, minus = -1.0
-    cdef char up = b'U'
-    cdef char tr = b'T'
-    cdef char nd = b'N'
     cdef real* A12
     j0 = 0
     while j0 < n:
@@ -204,14 +245,18 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
         w = min(kd, n - j0 - ib)
         if w > 0:
             A12 = &U[j0 + (j0 + ib) * ld]
-            for j in range(w):
-                memcpy(&work[j * ib], &A12[j * ld], ib * sizeof(real))
-            if real is float:
-                sgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
-                ssyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
+            if w < SPLIT_UPDATE:
+                _panel(inv, work, A12, ld, ib, 0, w)
+                _update(A12, ld, ib, 0, w)
             else:
-                dgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, work, &ib, &zero, A12, &ld)
-                dsyrk(&up, &tr, &w, &ib, &minus, A12, &ld, &plus, &U[j0 + ib + (j0 + ib) * ld], &ld)
+                # The panel's columns by halves; the update's where the triangle left of the
+                # split holds half the work (w/√2, to a multiple of 16).
+                half = w // 2
+                split = (<int> (0.70710678 * w) + 8) // 16 * 16
+                for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+                    _panel(inv, work, A12, ld, ib, half * part, w if part else half)
+                for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+                    _update(A12, ld, ib, split * part, w if part else split)
         j0 += ib
     return 0
 
@@ -968,13 +1013,13 @@ cdef class Stepper:
                         for i in range(kd + 1):
                             self.fac32[self.pad + i + j * ldc] = <float> self.S[s0 + i + j * sld]
                     info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.block_scratch[0], &self.inv32[0], &self.work32[0])
+                                          &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads)
                 else:                   # (likewise, in double)
                     for j in range(n):
                         memcpy(&self.fac64[self.pad + j * ldc], &self.S[s0 + j * sld],
                                (kd + 1) * sizeof(double))
                     info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.block_scratch[0], &self.inv_d[0], &self.work_d[0])
+                                          &self.block_scratch[0], &self.inv_d[0], &self.work_d[0], self.nthreads)
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 if self.kind == 1 and sld != ldab:

@@ -155,6 +155,25 @@ def test_the_band_factors_solve_newton_systems(n1, n2, body):
     assert (1e-8 < error < 1e-5) if single else error < 1e-10
 
 
+@pytest.mark.parametrize("n1,n2", [(16, 8), (6, 12)])
+def test_a_wide_band_s_factor_is_the_same_on_one_thread_and_two(n1, n2):
+    # From 128 columns a block's update is done in two parts of equal work, on two threads
+    # where there are two: the same parts on one thread, so the same numbers to the last bit.
+    # 131 wide (16 × 8: the last blocks' updates narrower than 128, one syrk each) and 167 (6 × 12).
+    system = plate("quadratic", n1=n1, n2=n2)
+    state, bp, gp = falling(system)
+    b = rng.standard_normal(system.n)
+    x = {}
+    for threads in (1, 2):
+        layout = system.step_layout(storage="banded", threads=threads)
+        assert layout["storage"].kd >= 128
+        st = Stepper(layout)
+        x[threads] = st.solve_newton(*state, bp, gp, b)
+        error, _ = newton_solve_error(system, st, layout, state, bp, gp)
+        assert 1e-8 < error < 1e-5
+    assert np.array_equal(x[1], x[2])
+
+
 @pytest.mark.parametrize("n2", [2, 6])
 def test_an_indefinite_band_falls_back_to_lu_and_cholesky_comes_back(n2):
     # A random state's Newton matrix is indefinite: Cholesky fails and the band's LU (double)
