@@ -50,7 +50,7 @@ class StorageMap:
     """
 
     def __init__(self, assembler, dofs, reduced, kind=None, factorize=None, symmetric=False):
-        from ancf.solvers import BAND_FLOPS_LIMIT, DENSE_LIMIT, band_ordering
+        from ancf.solvers import BAND_FLOPS_LIMIT, DENSE_LIMIT, STEP_BAND_FLOPS_LIMIT, band_ordering
         n, a = assembler.n, assembler
         r = reduced[dofs]                                             # (ne, k)
         ne, k = r.shape
@@ -59,7 +59,8 @@ class StorageMap:
         kd, perm = band_ordering(a.indptr, a.indices, n)
         if kind is None:
             banded_cost, dense_cost = n * (kd + 1) ** 2, n ** 3 / 3
-            kind = ("banded" if banded_cost < min(0.5 * dense_cost, BAND_FLOPS_LIMIT) else
+            limit = STEP_BAND_FLOPS_LIMIT if symmetric else BAND_FLOPS_LIMIT
+            kind = ("banded" if banded_cost < min(0.5 * dense_cost, limit) else
                     "dense" if n <= DENSE_LIMIT else "sparse")
         positions = np.full(ne * k * k, -1, dtype=np.int64)
         self.kd, self.perm, self.factorize = 0, np.arange(n), None

@@ -42,11 +42,17 @@ def on_one_blas_thread(function):
 
 
 DENSE_LIMIT = 600        # below this many unknowns LAPACK's dense Cholesky is fastest
-# Banded Cholesky while n·(bandwidth+1)² stays below this, sparse Cholesky (CHOLMOD) above:
+# DirectSolver's banded Cholesky (double precision; and the compiled step's general band, LU)
+# while n·(bandwidth+1)² stays below this, sparse Cholesky (CHOLMOD) above:
 # on the plate's Newton matrices the two tie at 64 × 32 (4.5e9); CHOLMOD refactorises
 # 1.7× faster at 96 × 48 (2.1e10) and 2-4× at 128 × 64 (6.5e10), with less fill
 # (bench/README.md, "Sparse direct solvers").
 BAND_FLOPS_LIMIT = 5e9
+# The compiled step's limit for a symmetric band, whose Cholesky factor it keeps in single
+# precision and updates on two threads (ancf.stepper): a step on that band costs less than
+# on CHOLMOD's factor at 96 × 48 and 128 × 64 (6.4e10), on one thread and on two, with less
+# memory (bench/README.md, sixteenth session).
+STEP_BAND_FLOPS_LIMIT = 1e11
 
 
 def band_ordering(indptr, indices, n):

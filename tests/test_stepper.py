@@ -174,6 +174,25 @@ def test_a_wide_band_s_factor_is_the_same_on_one_thread_and_two(n1, n2):
     assert np.array_equal(x[1], x[2])
 
 
+def test_the_compiled_step_keeps_a_symmetric_band_further_than_the_python_solvers(monkeypatch):
+    # Its band's Cholesky factor is single precision, updated on two threads: cheaper than
+    # CHOLMOD's up to 128 × 64 (bench/README.md). A general band (LU, in double) and the Python
+    # solvers' band stop at BAND_FLOPS_LIMIT.
+    from ancf import solvers
+    symmetric, general = plate("none", n1=16, n2=8), plate("quadratic-mass", n1=16, n2=8)
+    assert symmetric.symmetric and not general.symmetric
+    cost = symmetric.n * (symmetric.step_layout()["storage"].kd + 1) ** 2
+    monkeypatch.setattr(solvers, "BAND_FLOPS_LIMIT", cost / 2)
+    state = (symmetric.q0(), np.zeros(symmetric.n), np.zeros(symmetric.n), np.zeros(0))
+    python_solver = solvers.DirectSolver(symmetric=True)
+    python_solver.factorize(newton_matrix(symmetric.residual(*state, 1e5, 1e2, True), 1e5))
+    assert python_solver.method == "sparse Cholesky"
+    assert symmetric.step_layout()["storage"].kind == "banded"
+    assert general.step_layout()["storage"].kind == "sparse"
+    monkeypatch.setattr(solvers, "STEP_BAND_FLOPS_LIMIT", cost / 2)
+    assert symmetric.step_layout()["storage"].kind == "sparse"
+
+
 @pytest.mark.parametrize("n2", [2, 6])
 def test_an_indefinite_band_falls_back_to_lu_and_cholesky_comes_back(n2):
     # A random state's Newton matrix is indefinite: Cholesky fails and the band's LU (double)
