@@ -7,6 +7,7 @@ flush a row cost three system calls a step).
 """
 import collections
 import csv
+import functools
 import json
 import time
 from pathlib import Path
@@ -191,10 +192,7 @@ class VTKSeries:
         frames written here."""
         self.dir = Path(out) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
-        self.model = model
-        points, self.quads = model.plate.surface_grid(per_element)
-        self.fields = FieldSampler(model, points)
-        self.P = self.fields.P
+        self.model, self._per_element = model, per_element
         self.frames, self._rows, self._written = [], [], -float("inf")
         self._done = 0                          # frames written (the collection lists only those)
         self._error, self._reported = None, False
@@ -216,6 +214,23 @@ class VTKSeries:
             # process, now large: the fork costs the loaded plate's run 0.06-0.08 s (its later
             # writes to pages the child shares), which a WriterProcess forked first saves.
             self._start()
+
+    @functools.cached_property
+    def _surface(self):
+        """(the frames' field sampler, their quads): built where frames are written. A run whose
+        frames a writer process writes (which builds its own) would spend 4-10 ms of the loaded
+        plate's run on it for nothing."""
+        points, quads = self.model.plate.surface_grid(self._per_element)
+        return FieldSampler(self.model, points), quads
+
+    @property
+    def fields(self):
+        return self._surface[0]
+
+    @property
+    def P(self):
+        """The frames' points (rows) from the global coordinates."""
+        return self.fields.P
 
     def write(self, t, x, v=None, q=None, hold=False):
         """A frame at time t of global coordinates x; v: the system velocities (for the
@@ -339,7 +354,7 @@ class VTKSeries:
     def _frame(self, t, names, x, v, q):
         import meshio
         data = self.fields.evaluate(x, None if v is None else velocity_of(self.model, v))
-        plate = meshio.Mesh(self.fields.positions(x), [("quad", self.quads)], point_data=data)
+        plate = meshio.Mesh(self.fields.positions(x), [("quad", self._surface[1])], point_data=data)
         meshes = [plate] if len(names) == 1 else [plate, body_mesh(body_frames(self.model, q),
                                                                    0.1 * self.model.length)]
         for mesh, name in zip(meshes, names):

@@ -498,7 +498,7 @@ def test_a_batch_of_frames_goes_to_a_busy_writer_without_waiting_for_it(tmp_path
     assert (tmp_path / "out" / "plate.pvd").read_text().count("<DataSet") == 41 and not series.failed
 
 
-def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path):
+def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_writes(tmp_path, monkeypatch):
     # `ancf run` forks its VTK writer before it builds the model (ancf.workers.WriterProcess), and the
     # writer builds its own model from the case: the files must be those of a writer forked
     # from the run, which has the run's model as it is, to the byte.
@@ -507,9 +507,14 @@ def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_wr
     model = system_of(case)
     writer = ancf.workers.WriterProcess()
     pid = writer._process.pid
+    # Neither run builds the frames' field sampler here (4-10 ms of the loaded plate's run):
+    # its writer process builds its own.
+    built, sampler = [], ancf.output.FieldSampler
+    monkeypatch.setattr(ancf.output, "FieldSampler", lambda *a: (built.append(os.getpid()), sampler(*a))[1])
     _, process = _frames(tmp_path, "first", model, writer=writer, case=case)
     assert process is not None and process.pid == pid and writer.take() is None
     _frames(tmp_path, "late", model)
+    assert built == []
     names = sorted(p.name for p in (tmp_path / "late" / "vtk").iterdir())
     assert names == [f"{kind}_{k:05d}.vtu" for kind in ("bodies", "plate") for k in range(3)]
     assert sorted(p.name for p in (tmp_path / "first" / "vtk").iterdir()) == names
