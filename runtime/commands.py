@@ -137,6 +137,9 @@ class Batches:
             # while the next batch steps, and the run's end waits for a last batch's frames alone
             # (the loaded plate: 8 instead of 23; 0.195 -> 0.182 s, bench/README.md, twelfth session)
             count = min(count, vtk * FRAMES_A_MESSAGE)
+            if not self.control:    # and the last batches shorter, half of what remains (at least a
+                # frame's steps), so that the last message holds a frame or two, not eight
+                count = min(count, max(vtk, (end - n) // 2))
         out = self.integ.steps(state, h, count, n + 1, every, self.rows, self.points, self.control,
                                self.states, vtk, self.row_steps)
         state, done, written, failed = out[:4]

@@ -76,8 +76,8 @@ def test_batches_write_the_rows_and_frames_of_single_steps(tmp_path, monkeypatch
     assert sum(done for _, done in sizes) == 99 and max(done for _, done in sizes) > 7
     assert any((n + k) % 7 == 0 for n, done in sizes for k in range(1, done))
     # at most one message of frames a batch, which the writer writes while the next one steps
-    assert [done for _, done in sizes] == [1, 56, 42]
-    assert max(sum((n + k) % 7 == 0 for k in range(1, done + 1)) for n, done in sizes) == FRAMES_A_MESSAGE
+    assert [done for _, done in sizes] == [1, 49, 24, 12, 7, 6]    # (the last ones shorter: below)
+    assert max(sum((n + k) % 7 == 0 for k in range(1, done + 1)) for n, done in sizes) <= FRAMES_A_MESSAGE
     steps = {int(round(t / 2e-3)) for t in table(folder / "points.csv")[:, 0]}
     assert steps == {0, 100} | set(range(3, 100, 3)) | set(range(7, 100, 7))
     assert len(list((folder / "vtk").glob("plate_*.vtu"))) == 1 + 100 // 7
@@ -109,7 +109,31 @@ def test_a_batchs_frames_go_to_the_writer_in_one_message_at_its_end(tmp_path, mo
     for n, done in batches:
         frames = sum((n + k) % 7 == 0 for k in range(1, done + 1))
         expected += ([frames] if frames else []) + [(n, done)]
-    assert events == expected and len(batches) == 3     # (nothing left for the end: step 100 has none)
+    assert events == expected and len(batches) == 6     # (nothing left for the end: step 100 has none)
+
+
+def test_the_last_batches_take_half_of_what_remains_so_the_end_waits_for_a_frame_or_two(tmp_path, monkeypatch):
+    # The writer writes a batch's frames while the next batch steps; the run's end waits for
+    # the last message's alone. From 199 steps in batches (the 200th alone), the first one
+    # step: then at most 8 frames' steps (56), half of what remains, and at least a frame's (7).
+    # Without frames, as many steps as BATCH_S allows.
+    sizes = []
+    run_batch = Batches.run
+
+    def spy_run(self, state, n, end, h):
+        out = run_batch(self, state, n, end, h)
+        sizes.append(out[1])
+        return out
+    monkeypatch.setattr(Batches, "run", spy_run)
+    monkeypatch.setattr(Batches, "BATCH_S", 60.0)
+    case = loaded_plate()
+    case = dataclasses.replace(case, solver=dataclasses.replace(case.solver, t_end=0.4))
+    assert run(case, tmp_path / "frames", progress=False)["status"] == "ok"
+    assert sizes == [1, 56, 56, 43, 21, 11, 7, 4]
+    sizes.clear()
+    case = dataclasses.replace(case, output=dataclasses.replace(case.output, vtk_every=0))
+    assert run(case, tmp_path / "none", progress=False)["status"] == "ok"
+    assert sizes == [1, 198]
 
 
 def test_a_step_that_fails_in_a_batch_is_halved_as_a_single_step_is(tmp_path, monkeypatch):
