@@ -197,6 +197,7 @@ class VTKSeries:
         self._done = 0                          # frames written (the collection lists only those)
         self._error, self._reported = None, False
         self._process = self._conn = None
+        self._said_closed = False           # the writer's last answer: it has ended
         self._pending = collections.deque()     # messages of frames handed over, not yet answered
         self._outbox, self._sent = [], -float("inf")    # frames for the next message, the last's time
         self._in_line = in_line or model.n + model.m > workers.PROCESS_MAX_UNKNOWNS or not workers.can_fork()
@@ -334,6 +335,7 @@ class VTKSeries:
                 if answer == ("closed",):
                     self._conn.close()
                     self._conn = None
+                    self._said_closed = True
                     return
                 frames = self._pending.popleft()
                 if not isinstance(answer, list):    # (the unreadable answer's error: each frame's)
@@ -422,7 +424,12 @@ class VTKSeries:
                     self._abandon()
                 raise
             finally:
-                self._end()
+                # A writer that said it has ended has written everything: its exit (the
+                # loaded plate's: 9-12 ms, the pages it shares with this process) is not
+                # waited for. It is daemonic: multiprocessing reaps it at the next fork, or
+                # at this interpreter's exit.
+                if not self._said_closed:
+                    self._end()
                 self._process = None
         self._collection()
         self._raise(again=False)

@@ -523,6 +523,25 @@ def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_wr
     assert (tmp_path / "first" / "plate.pvd").read_text() == (tmp_path / "late" / "plate.pvd").read_text()
 
 
+def test_a_run_does_not_wait_for_its_writer_s_exit_once_it_has_said_it_ended(tmp_path, monkeypatch):
+    # The writer answers "closed" when every frame is written; its exit after that (9-12 ms for
+    # the loaded plate) is not the run's. Here it takes 2 s: close returns before, with every
+    # frame listed, and the process ends by itself.
+    model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
+    serve = ancf.output._serve
+    monkeypatch.setattr(ancf.output, "_serve", lambda *a: (serve(*a), time.sleep(2.0)))
+    series = VTKSeries(tmp_path, model)
+    for k in range(3):
+        series.write(0.01 * k, model.x0)
+    process = series._process
+    t0 = time.monotonic()
+    series.close()
+    assert time.monotonic() - t0 < 1.0 and process.is_alive()
+    assert (tmp_path / "plate.pvd").read_text().count("<DataSet") == 3 and not series.failed
+    process.join(10)
+    assert process.exitcode == 0
+
+
 def test_a_writer_forked_first_says_why_it_cannot_write(tmp_path):
     # Its series is built from the case it is sent: what stops that comes back with the first
     # frame, as a writer's error does, and no frame is listed.
@@ -547,6 +566,7 @@ def test_a_writer_forked_first_that_is_gone_is_replaced_and_one_not_needed_ended
     process = writer._process
     series = VTKSeries(tmp_path / "unused", model, writer=writer, case=case)
     series.close()                  # no frame: the writer is told before it was sent a series
+    process.join(10)                # (it said it has ended: its exit is not waited for)
     assert not process.is_alive() and "DataSet" not in (tmp_path / "unused" / "plate.pvd").read_text()
     writer = ancf.workers.WriterProcess()
     process = writer._process
