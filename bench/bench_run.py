@@ -4,6 +4,7 @@
     python bench/bench_run.py --rounds 20
     python bench/bench_run.py --busy 2 --rounds 3   # beside two busy loops: the figure process (5 min)
     python bench/bench_run.py --api --rounds 16     # through the Python API, ancf.run(case) (3 min)
+    python bench/bench_run.py --rounds 40 --only defaults --only "plot = false"   # some variants only
 
 Variants: the defaults (figures and VTK frames every 10 steps), figures off, figures and
 frames off; figures off with the VTK writer forked from the run itself (as before
@@ -13,8 +14,9 @@ defaults with the VTK writer forked before the command's imports, beside the fig
 (as before 2026-12-24: it then imported NumPy, SciPy and the model's modules itself), with
 the interpreter's own exit (sys.exit, as before 2026-12-24: its teardown of every module),
 with the figure process's import at nice 19 only (as before 2026-12-25: not in the idle
-scheduling class as well), and with a batch's frames sent by the rule for single frames (as
-before 2026-12-25: partly with the next batch's).
+scheduling class as well), with a batch's frames sent by the rule for single frames (as
+before 2026-12-25: partly with the next batch's), and with the run's end as before 2026-12-25's
+afternoon (the last batches as long as the others, the VTK writer's exit waited for).
 
 With --busy N, N busy loops run beside (other programs on the cores), and the variants are
 the defaults and the figure process as before 2026-12-24's evening: all of it at nice 19
@@ -59,12 +61,25 @@ EARLY = ("import ancf.workers as w\n"
          "w.FigureProcess, w.WriterProcess = (lambda: _figures), (lambda: _writer)\n")
 
 
+def after_imports(code):
+    """A prelude that runs `code` once `ancf run` has made its imports (when it forks its VTK
+    writer): importing ancf.output or ancf.commands in the prelude itself would load NumPy
+    before the command says one BLAS thread, and fork the figure process from a large one."""
+    body = "".join(f"        {line}\n" for line in code.splitlines())
+    return ("import ancf.workers as _w\n"
+            "class _Writer(_w.WriterProcess):\n"
+            "    def __init__(self):\n"
+            "        super().__init__()\n"
+            f"{body}"
+            "_w.WriterProcess = _Writer\n")
+
+
 # a batch's frames sent by the rule for single frames, as before 2026-12-25 (partly with the next batch's)
-SINGLE_RULE = ("import ancf.output as o\n"
-               "def frames(self, states):\n"
-               "    for t, u, v in states:\n"
-               "        self.vtk.write(t, self.model.full(u), v, u)\n"
-               "o.Recorder.frames = frames\n")
+SINGLE_RULE = after_imports("import ancf.output as o\n"
+                            "def frames(self, states):\n"
+                            "    for t, u, v in states:\n"
+                            "        self.vtk.write(t, self.model.full(u), v, u)\n"
+                            "o.Recorder.frames = frames\n")
 
 # the figure process's import at nice 19 only, as before 2026-12-25 (not in the idle class)
 NICE_ONLY = "import os\ndel os.SCHED_IDLE\n"
@@ -79,6 +94,19 @@ NICE = (NICE_ONLY + "import multiprocessing\n"
         "        os.nice(19)\n"
         "w.in_child = in_child\n")
 
+
+# the run's end as before 2026-12-25's afternoon: the last batches as long as the others, and
+# the VTK writer's exit waited for after its last answer
+END_AS_BEFORE = after_imports("import ancf.commands as c\n"
+                              "import ancf.output as o\n"
+                              "c.Batches.SHORTER_LAST = False\n"
+                              "_close = o.VTKSeries.close\n"
+                              "def close(self, _close=_close):\n"
+                              "    process = self._process\n"
+                              "    _close(self)\n"
+                              "    if process is not None:\n"
+                              "        process.join()\n"
+                              "o.VTKSeries.close = close\n")
 
 # simulate as before 2026-12-25: BLAS on one thread only around the steps' loop
 # (simulate's limit, ancf.solvers.on_one_blas_thread, taken off; one put around the loop)
@@ -127,6 +155,8 @@ def variants(folder):
     cases["defaults, the interpreter's teardown at exit"] = (cases["defaults"][0], TEARDOWN)
     cases["defaults, the figures' import at nice 19 only"] = (cases["defaults"][0], NICE_ONLY)
     cases["defaults, a batch's frames by the single-frame rule"] = (cases["defaults"][0], SINGLE_RULE)
+    cases["defaults, the last batches as long as the others, the writer's exit waited for"] = (
+        cases["defaults"][0], END_AS_BEFORE)
     return cases
 
 
@@ -150,6 +180,7 @@ def main():
     which = ap.add_mutually_exclusive_group()
     which.add_argument("--busy", type=int, default=0, help="busy loops beside the runs")
     which.add_argument("--api", action="store_true", help="through the Python API, ancf.run(case)")
+    ap.add_argument("--only", action="append", default=[], help="a variant to run (repeated: several; all by default)")
     args = ap.parse_args()
     loops = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.busy)]
     try:
@@ -157,6 +188,12 @@ def main():
             folder = Path(tmp)
             cases = (busy_variants(folder) if args.busy else api_variants(folder) if args.api
                      else variants(folder))
+            if args.only:
+                wanted = args.only
+                unknown = [name for name in wanted if name not in cases]
+                if unknown:
+                    ap.error(f"--only: no variant {unknown[0]!r}; the variants: {', '.join(map(repr, cases))}")
+                cases = {name: cases[name] for name in wanted}
             times = {name: [] for name in cases}
             for _ in range(args.rounds):
                 for name, (path, prelude) in cases.items():

@@ -115,6 +115,7 @@ class Batches:
 
     # (the first batch is one step: a large model's step alone can take seconds)
     BATCH_S, BATCH_MAX, FIRST = 0.05, 256, 1
+    SHORTER_LAST = True     # with frames, the last batches take half of what remains
 
     def __init__(self, integ, rec, every, vtk_every, control=None, t_end=0.0):
         self.integ, self.rec, self.every, self.vtk_every = integ, rec, every, vtk_every
@@ -137,8 +138,8 @@ class Batches:
             # while the next batch steps, and the run's end waits for a last batch's frames alone
             # (the loaded plate: 8 instead of 23; 0.195 -> 0.182 s, bench/README.md, twelfth session)
             count = min(count, vtk * FRAMES_A_MESSAGE)
-            if not self.control:    # and the last batches shorter, half of what remains (at least a
-                # frame's steps), so that the last message holds a frame or two, not eight
+            if self.SHORTER_LAST and not self.control:  # (at least a frame's steps): the last
+                # message holds a frame or two, not eight (bench/README.md, sixteenth session)
                 count = min(count, max(vtk, (end - n) // 2))
         out = self.integ.steps(state, h, count, n + 1, every, self.rows, self.points, self.control,
                                self.states, vtk, self.row_steps)

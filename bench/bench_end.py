@@ -1,0 +1,75 @@
+"""What the end of the loaded plate's run waits for: its last VTK frames and its writer.
+
+    python bench/bench_end.py                 # 14 interleaved rounds of 4 variants (1 min)
+    python bench/bench_end.py --rounds 30
+
+Each run is `ancf run` of the bundled loaded plate with plot = false in a fresh process, with
+`VTKSeries.close` timed (from the last batch's end: the frames still to write, the writer's
+last answer, and the writer's exit where it is waited for). Variants: as now; the last
+batches as long as the others (`Batches.SHORTER_LAST = False`, as before 2026-12-25's
+afternoon); the writer's exit waited for (as before); both as before. Medians and minima of
+the wait and of the run's wall_time_s.
+"""
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from bench_run import after_imports
+
+from ancf.case import load_case
+
+TIMED_CLOSE = after_imports("import sys, time\n"
+                            "import ancf.output as o\n"
+                            "_close = o.VTKSeries.close\n"
+                            "def close(self, _close=_close):\n"
+                            "    t0 = time.perf_counter()\n"
+                            "    _close(self)\n"
+                            "    sys.stderr.write(f'CLOSE {time.perf_counter() - t0}\\n')\n"
+                            "o.VTKSeries.close = close\n")
+FULL_LAST = after_imports("import ancf.commands as c\nc.Batches.SHORTER_LAST = False\n")
+JOIN = after_imports("import ancf.output as o\n"
+                     "_close = o.VTKSeries.close\n"
+                     "def close(self, _close=_close):\n"
+                     "    process = self._process\n"
+                     "    _close(self)\n"
+                     "    if process is not None:\n"
+                     "        process.join()\n"
+                     "o.VTKSeries.close = close\n")
+VARIANTS = {"as now": "", "the last batches as long as the others": FULL_LAST,
+            "the writer's exit waited for": JOIN, "both as before": FULL_LAST + JOIN}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=14)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        case = folder / "loaded_plate.toml"
+        case.write_text(Path(load_case("loaded_plate").source).read_text()
+                        .replace("[output]\n", "[output]\nplot = false\n"))
+        results = {name: [] for name in VARIANTS}
+        for _ in range(args.rounds):
+            for name, prelude in VARIANTS.items():
+                # (timed last, so that it times the whole of each variant's close)
+                code = (prelude + TIMED_CLOSE + "from ancf.cli import console\n"
+                        f"console(['run', {str(case)!r}, '--quiet', '--out', {str(folder / 'out')!r}])\n")
+                done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+                wait = [float(line.split()[1]) for line in done.stderr.splitlines() if line.startswith("CLOSE")]
+                wall = json.loads((folder / "out" / "summary.json").read_text())["wall_time_s"]
+                results[name].append((wait[0], wall))
+    print(f"{args.rounds} rounds, interleaved; the loaded plate, plot = false\n")
+    print("| variant | the end's wait (ms), median | min | wall_time_s median | min |")
+    print("|---|---|---|---|---|")
+    for name, runs in results.items():
+        waits, walls = [1e3 * w for w, _ in runs], [w for _, w in runs]
+        print(f"| {name} | {statistics.median(waits):.1f} | {min(waits):.1f} | {statistics.median(walls):.3f} | "
+              f"{min(walls):.3f} |")
+
+
+if __name__ == "__main__":
+    main()
