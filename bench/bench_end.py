@@ -2,13 +2,15 @@
 
     python bench/bench_end.py                 # 14 interleaved rounds of 4 variants (1 min)
     python bench/bench_end.py --rounds 30
+    python bench/bench_end.py --plot          # at defaults: the figures drawn after the run
 
 Each run is `ancf run` of the bundled loaded plate with plot = false in a fresh process, with
 `VTKSeries.close` timed (from the last batch's end: the frames still to write, the writer's
 last answer, and the writer's exit where it is waited for). Variants: as now; the last
 batches as long as the others (`Batches.SHORTER_LAST = False`, as before 2026-12-25's
 afternoon); the writer's exit waited for (as before); both as before. Medians and minima of
-the wait and of the run's wall_time_s.
+the wait, of the run's wall_time_s and of the whole process (which still reaps the writer at
+its exit: with --plot, while the figures are drawn).
 """
 import argparse
 import json
@@ -16,6 +18,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from bench_run import after_imports
@@ -46,29 +49,32 @@ VARIANTS = {"as now": "", "the last batches as long as the others": FULL_LAST,
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=14)
+    ap.add_argument("--plot", action="store_true", help="the case's figures too (its defaults)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         case = folder / "loaded_plate.toml"
-        case.write_text(Path(load_case("loaded_plate").source).read_text()
-                        .replace("[output]\n", "[output]\nplot = false\n"))
+        text = Path(load_case("loaded_plate").source).read_text()
+        case.write_text(text if args.plot else text.replace("[output]\n", "[output]\nplot = false\n"))
         results = {name: [] for name in VARIANTS}
         for _ in range(args.rounds):
             for name, prelude in VARIANTS.items():
                 # (timed last, so that it times the whole of each variant's close)
                 code = (prelude + TIMED_CLOSE + "from ancf.cli import console\n"
                         f"console(['run', {str(case)!r}, '--quiet', '--out', {str(folder / 'out')!r}])\n")
+                t0 = time.perf_counter()
                 done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+                whole = time.perf_counter() - t0
                 wait = [float(line.split()[1]) for line in done.stderr.splitlines() if line.startswith("CLOSE")]
                 wall = json.loads((folder / "out" / "summary.json").read_text())["wall_time_s"]
-                results[name].append((wait[0], wall))
-    print(f"{args.rounds} rounds, interleaved; the loaded plate, plot = false\n")
-    print("| variant | the end's wait (ms), median | min | wall_time_s median | min |")
-    print("|---|---|---|---|---|")
+                results[name].append((wait[0], wall, whole))
+    print(f"{args.rounds} rounds, interleaved; the loaded plate, {'defaults' if args.plot else 'plot = false'}\n")
+    print("| variant | the end's wait (ms), median | min | wall_time_s median | min | whole process (s), median |")
+    print("|---|---|---|---|---|---|")
     for name, runs in results.items():
-        waits, walls = [1e3 * w for w, _ in runs], [w for _, w in runs]
+        waits, walls, wholes = [1e3 * r[0] for r in runs], [r[1] for r in runs], [r[2] for r in runs]
         print(f"| {name} | {statistics.median(waits):.1f} | {min(waits):.1f} | {statistics.median(walls):.3f} | "
-              f"{min(walls):.3f} |")
+              f"{min(walls):.3f} | {statistics.median(wholes):.3f} |")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ import collections
 import csv
 import functools
 import json
+import signal
 import time
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -131,7 +132,7 @@ def serve_case(conn):
     try:
         message = conn.recv()
         if message is None:                 # closed before its first frame
-            conn.send(("closed",))
+            _closed(conn)
             return
     except (EOFError, OSError):
         return
@@ -167,9 +168,17 @@ def _serve(series, conn, error=None):
                     failed = True
                     answers.append(("error", workers.portable(err)))
             conn.send(answers)
-        conn.send(("closed",))
+        _closed(conn)
     except (EOFError, OSError):             # the parent is gone (maybe in the middle of a message)
         pass
+
+
+def _closed(conn):
+    """The writer's last answer: every frame is written. The parent does not wait for this
+    process's exit (VTKSeries.close); should the exit hang, the parent's own exit ends it
+    (multiprocessing terminates daemonic children), so the terminate signal is no longer ignored."""
+    conn.send(("closed",))
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 class VTKSeries:
@@ -306,6 +315,7 @@ class VTKSeries:
 
     def _start(self):
         self._conn, self._process = workers.fork(_frame_writer, "ancf-vtk", self)
+        self._said_closed = False
 
     def _end(self, kill=False):
         """The writer process ended: at once (kill), or once it reads the end of its input."""

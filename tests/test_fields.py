@@ -4,6 +4,8 @@ import json
 import os
 import shutil
 import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -525,21 +527,45 @@ def test_a_writer_forked_first_writes_the_frames_a_writer_forked_from_the_run_wr
 
 def test_a_run_does_not_wait_for_its_writer_s_exit_once_it_has_said_it_ended(tmp_path, monkeypatch):
     # The writer answers "closed" when every frame is written; its exit after that (9-12 ms for
-    # the loaded plate) is not the run's. Here it takes 2 s: close returns before, with every
-    # frame listed, and the process ends by itself.
+    # the loaded plate) is not the run's. Here the exit waits for a file that the test makes
+    # only once close has returned (10 s at most): close returns with every frame listed, the
+    # writer still there, and it ends by itself.
     model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[("p1=0", "clamped")])
-    serve = ancf.output._serve
-    monkeypatch.setattr(ancf.output, "_serve", lambda *a: (serve(*a), time.sleep(2.0)))
-    series = VTKSeries(tmp_path, model)
+    go, serve = tmp_path / "go", ancf.output._serve
+
+    def serve_then_wait(*args):             # (in the writer process)
+        serve(*args)
+        deadline = time.monotonic() + 10.0
+        while not go.exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
+    monkeypatch.setattr(ancf.output, "_serve", serve_then_wait)
+    series = VTKSeries(tmp_path / "out", model)
     for k in range(3):
         series.write(0.01 * k, model.x0)
     process = series._process
-    t0 = time.monotonic()
     series.close()
-    assert time.monotonic() - t0 < 1.0 and process.is_alive()
-    assert (tmp_path / "plate.pvd").read_text().count("<DataSet") == 3 and not series.failed
+    assert process.is_alive()
+    go.touch()
+    assert (tmp_path / "out" / "plate.pvd").read_text().count("<DataSet") == 3 and not series.failed
     process.join(10)
     assert process.exitcode == 0
+
+
+def test_a_writer_whose_exit_hangs_after_its_last_answer_does_not_hold_up_the_parent_s_exit(tmp_path):
+    # Not waited for, it is ended with the parent (multiprocessing terminates daemonic children
+    # at exit): after its last answer it no longer ignores the terminate signal.
+    code = ("import tempfile, time\n"
+            "import ancf.output\n"
+            "from ancf.model import PlateModel\n"
+            "serve = ancf.output._serve\n"
+            "ancf.output._serve = lambda *a: (serve(*a), time.sleep(3600))\n"
+            "model = PlateModel(0.4, 0.2, 4e-4, 2, 1, 7554, 189e9, boundaries=[('p1=0', 'clamped')])\n"
+            f"series = ancf.output.VTKSeries({str(tmp_path)!r}, model)\n"
+            "series.write(0.0, model.x0)\n"
+            "series.close()\n")
+    done = subprocess.run([sys.executable, "-c", code], timeout=60, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "plate.pvd").read_text().count("<DataSet") == 1
 
 
 def test_a_writer_forked_first_says_why_it_cannot_write(tmp_path):
