@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_run import after_imports
+from bench_run import FULL_LAST, JOIN_WRITER, after_imports
 
 from ancf.case import load_case
 
@@ -33,17 +33,8 @@ TIMED_CLOSE = after_imports("import sys, time\n"
                             "    _close(self)\n"
                             "    sys.stderr.write(f'CLOSE {time.perf_counter() - t0}\\n')\n"
                             "o.VTKSeries.close = close\n")
-FULL_LAST = after_imports("import ancf.commands as c\nc.Batches.SHORTER_LAST = False\n")
-JOIN = after_imports("import ancf.output as o\n"
-                     "_close = o.VTKSeries.close\n"
-                     "def close(self, _close=_close):\n"
-                     "    process = self._process\n"
-                     "    _close(self)\n"
-                     "    if process is not None:\n"
-                     "        process.join()\n"
-                     "o.VTKSeries.close = close\n")
 VARIANTS = {"as now": "", "the last batches as long as the others": FULL_LAST,
-            "the writer's exit waited for": JOIN, "both as before": FULL_LAST + JOIN}
+            "the writer's exit waited for": JOIN_WRITER, "both as before": FULL_LAST + JOIN_WRITER}
 
 
 def main():

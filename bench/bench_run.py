@@ -96,17 +96,17 @@ NICE = (NICE_ONLY + "import multiprocessing\n"
 
 
 # the run's end as before 2026-12-25's afternoon: the last batches as long as the others, and
-# the VTK writer's exit waited for after its last answer
-END_AS_BEFORE = after_imports("import ancf.commands as c\n"
-                              "import ancf.output as o\n"
-                              "c.Batches.SHORTER_LAST = False\n"
-                              "_close = o.VTKSeries.close\n"
-                              "def close(self, _close=_close):\n"
-                              "    process = self._process\n"
-                              "    _close(self)\n"
-                              "    if process is not None:\n"
-                              "        process.join()\n"
-                              "o.VTKSeries.close = close\n")
+# the VTK writer's exit waited for after its last answer (bench_end.py takes back each alone)
+FULL_LAST = after_imports("import ancf.commands as c\nc.Batches.SHORTER_LAST = False\n")
+JOIN_WRITER = after_imports("import ancf.output as o\n"
+                            "_close = o.VTKSeries.close\n"
+                            "def close(self, _close=_close):\n"
+                            "    process = self._process\n"
+                            "    _close(self)\n"
+                            "    if process is not None:\n"
+                            "        process.join()\n"
+                            "o.VTKSeries.close = close\n")
+END_AS_BEFORE = FULL_LAST + JOIN_WRITER
 
 # simulate as before 2026-12-25: BLAS on one thread only around the steps' loop
 # (simulate's limit, ancf.solvers.on_one_blas_thread, taken off; one put around the loop)
