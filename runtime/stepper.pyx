@@ -461,8 +461,11 @@ cdef class Stepper:
         self.pad = (BLOCK if st.kd > OWN_BAND else NARROW_BLOCK) - 1
         self.ldc = st.kd + 1 + self.pad
         self.S = np.zeros(st.size)
-        # (LU's storage: only touched, and so only given memory, when Cholesky fails)
-        self.fac = np.zeros(self.n * self.ldab if self.kind == 1 else st.size if self.kind == 0 else 1)
+        # LU's storage: a general band's (touched, and so given memory, only when Cholesky
+        # fails); a symmetric band's when its Cholesky first fails (_lu_storage): 3kd + 1 rows
+        # a column, 1.9 GB reserved at 128 × 64
+        self.fac = np.zeros(self.n * self.ldab if self.kind == 1 and not st.symmetric
+                            else st.size if self.kind == 0 else 1)
         self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
         self.factorize_sparse = st.factorize
         # border
@@ -920,6 +923,7 @@ cdef class Stepper:
         self.newton_matrix(q, v, acc, lam, bp, gp)
         with nogil:
             failed = self._factorize()
+        self._raise_pending()
         if failed:
             raise np.linalg.LinAlgError(f"{self.storage} factorisation failed")
         self.rotated = False
@@ -1023,6 +1027,8 @@ cdef class Stepper:
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 if self.kind == 1 and sld != ldab:
+                    if self._lu_storage():
+                        return 2
                     self._full_band()
                 else:
                     memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
@@ -1033,6 +1039,19 @@ cdef class Stepper:
                 if info != 0:
                     return 1
         return self._factorize_border() if nw else 0
+
+    cdef int _lu_storage(self) noexcept nogil:
+        """A symmetric band's LU storage, allocated when first needed: 0, or 2 when there is no
+        memory for it (the MemoryError is raised by step())."""
+        if self.fac.shape[0] >= self.n * self.ldab:
+            return 0
+        with gil:
+            try:
+                self.fac = np.zeros(self.n * self.ldab)
+            except MemoryError as err:
+                self.pending = err
+                return 2
+        return 0
 
     cdef void _full_band(self) noexcept nogil:
         """LU's general band in fac from the upper triangle S holds: each entry above the
