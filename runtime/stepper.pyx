@@ -185,7 +185,7 @@ cdef int _factor_block(real* A, int ld, int n, double* X, double* row, real* L) 
 cdef int SPLIT_UPDATE = 128
 
 
-cdef void _panel(const real* inv, real* work, real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
+cdef void _panel(real* inv, real* work, real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
     """Columns c0 ≤ j < c1 of a block's rows to the right, U₁₂ = U₁₁⁻ᵀA₁₂ (gemm, through work)."""
     cdef int j, w = c1 - c0, nbk = BLOCK
     cdef real zero = 0.0, plus = 1.0
@@ -200,7 +200,7 @@ cdef void _panel(const real* inv, real* work, real* A12, int ld, int ib, int c0,
         dgemm(&nd, &nd, &ib, &w, &ib, &plus, inv, &nbk, &work[c0 * ib], &ib, &zero, &A12[c0 * ld], &ld)
 
 
-cdef void _update(const real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
+cdef void _update(real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
     """Columns c0 ≤ j < c1 of the rank-ib update A₂₂ −= U₁₂ᵀU₁₂ (A₂₂ starts ib rows below
     A₁₂): the rows above c0 by a gemm, the triangle by a syrk."""
     cdef int w = c1 - c0
@@ -208,7 +208,7 @@ cdef void _update(const real* A12, int ld, int ib, int c0, int c1) noexcept nogi
     cdef char up = b'U'
     cdef char tr = b'T'
     cdef char nd = b'N'
-    cdef real* A22 = <real*> &A12[ib]
+    cdef real* A22 = &A12[ib]
     if w <= 0:
         return
     if c0 > 0:
@@ -233,16 +233,17 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
     which goes by blocks of 32 through a work array (bench/README.md). A wide update
     (SPLIT_UPDATE) is done in two parts of equal work, on `threads` threads (at most two):
     OpenBLAS's own threads on these shapes made the step slower (bench/README.md). Returns LAPACK's info."""
-    cdef int j0, ib, w, info = 0, half, split, part
+    cdef int ib, w, info = 0, half, split, part
+    cdef Py_ssize_t j0                  # (j0·ld reaches 1.4e9 on the longest strips, near 2³¹)
     cdef double row[BLOCK]
     cdef real* A12
     j0 = 0
     while j0 < n:
-        ib = min(block, n - j0)
+        ib = min(block, <int> (n - j0))
         info = _factor_block(&U[j0 + j0 * ld], ld, ib, X, row, inv)
         if info != 0:
-            return info + j0
-        w = min(kd, n - j0 - ib)
+            return info + <int> j0
+        w = min(kd, <int> (n - j0 - ib))
         if w > 0:
             A12 = &U[j0 + (j0 + ib) * ld]
             if w < SPLIT_UPDATE:
