@@ -13,15 +13,11 @@ the wait, of the run's wall_time_s and of the whole process (which still reaps t
 its exit: with --plot, while the figures are drawn).
 """
 import argparse
-import json
 import statistics
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
-from bench_run import FULL_LAST, JOIN_WRITER, after_imports
+from bench_run import FULL_LAST, JOIN_WRITER, after_imports, run_once
 
 from ancf.case import load_case
 
@@ -50,14 +46,9 @@ def main():
         results = {name: [] for name in VARIANTS}
         for _ in range(args.rounds):
             for name, prelude in VARIANTS.items():
-                # (timed last, so that it times the whole of each variant's close)
-                code = (prelude + TIMED_CLOSE + "from ancf.cli import console\n"
-                        f"console(['run', {str(case)!r}, '--quiet', '--out', {str(folder / 'out')!r}])\n")
-                t0 = time.perf_counter()
-                done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-                whole = time.perf_counter() - t0
-                wait = [float(line.split()[1]) for line in done.stderr.splitlines() if line.startswith("CLOSE")]
-                wall = json.loads((folder / "out" / "summary.json").read_text())["wall_time_s"]
+                lines = []      # (the close timed last, so that it times the whole of each variant's)
+                wall, whole = run_once(case, prelude + TIMED_CLOSE, folder / "out", stderr=lines)
+                wait = [float(line.split()[1]) for line in lines if line.startswith("CLOSE")]
                 results[name].append((wait[0], wall, whole))
     print(f"{args.rounds} rounds, interleaved; the loaded plate, {'defaults' if args.plot else 'plot = false'}\n")
     print("| variant | the end's wait (ms), median | min | wall_time_s median | min | whole process (s), median |")

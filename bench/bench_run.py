@@ -163,14 +163,19 @@ def variants(folder):
 API = "import ancf\nancf.run(ancf.load_case(__PATH__), __OUT__, progress=False)\n"     # (a prelude's last line)
 
 
-def run_once(path, prelude, out):
+def run_once(path, prelude, out, stderr=None):
+    """(the run's wall_time_s, the whole process's wall time) of one run in a fresh process;
+    `stderr`: a list that gets the lines the process wrote there."""
     if prelude.endswith(API):
         code = prelude.replace("__PATH__", repr(str(path))).replace("__OUT__", repr(str(out)))
     else:
         code = prelude + f"from ancf.cli import console\nconsole(['run', {str(path)!r}, '--quiet', '--out', {str(out)!r}])\n"
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    done = subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL if stderr is None else subprocess.PIPE, text=True)
     whole = time.perf_counter() - t0
+    if stderr is not None:
+        stderr.extend(done.stderr.splitlines())
     return json.loads((out / "summary.json").read_text())["wall_time_s"], whole
 
 

@@ -462,11 +462,8 @@ cdef class Stepper:
         self.pad = (BLOCK if st.kd > OWN_BAND else NARROW_BLOCK) - 1
         self.ldc = st.kd + 1 + self.pad
         self.S = np.zeros(st.size)
-        # LU's storage: a general band's (touched, and so given memory, only when Cholesky
-        # fails); a symmetric band's when its Cholesky first fails (_lu_storage): 3kd + 1 rows
-        # a column, 1.9 GB reserved at 128 × 64
-        self.fac = np.zeros(self.n * self.ldab if self.kind == 1 and not st.symmetric
-                            else st.size if self.kind == 0 else 1)
+        # (a band's LU storage, 3kd + 1 rows a column, when its Cholesky first fails: _lu_storage)
+        self.fac = np.zeros(st.size if self.kind == 0 else 1)
         self.ipiv = np.zeros(max(self.n, 1), dtype=np.intc)
         self.factorize_sparse = st.factorize
         # border
@@ -1027,9 +1024,9 @@ cdef class Stepper:
                                           &self.block_scratch[0], &self.inv_d[0], &self.work_d[0], self.nthreads)
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
+                if self.kind == 1 and self._lu_storage():
+                    return 2
                 if self.kind == 1 and sld != ldab:
-                    if self._lu_storage():
-                        return 2
                     self._full_band()
                 else:
                     memcpy(&self.fac[0], &self.S[0], self.S.shape[0] * sizeof(double))
@@ -1042,8 +1039,8 @@ cdef class Stepper:
         return self._factorize_border() if nw else 0
 
     cdef int _lu_storage(self) noexcept nogil:
-        """A symmetric band's LU storage, allocated when first needed: 0, or 2 when there is no
-        memory for it (the MemoryError is raised by step())."""
+        """A band's LU storage, allocated when first needed (1.9 GB at 128 × 64): 0, or 2 when
+        there is no memory for it (the MemoryError is raised by step())."""
         if self.fac.shape[0] >= self.n * self.ldab:
             return 0
         with gil:
