@@ -222,8 +222,8 @@ cdef void _update(real* A12, int ld, int ib, int c0, int c1) noexcept nogil:
         dsyrk(&up, &tr, &w, &ib, &minus, &A12[c0 * ld], &ld, &plus, &A22[c0 + c0 * ld], &ld)
 
 
-cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, real* inv,
-                        real* work, int threads) noexcept nogil:
+cdef int _band_cholesky(real* U, int ld, Py_ssize_t n, int kd, int block, double* X, real* inv,
+                        real* work, int threads, Py_ssize_t start, Py_ssize_t stop) noexcept nogil:
     """The band's Cholesky factor in place, by blocks of `block` columns: each block's triangle
     U₁₁ and its inverse (_factor_block), its rows to the right U₁₂ = U₁₁⁻ᵀA₁₂ and the
     rank-`block` update A₂₂ −= U₁₂ᵀU₁₂ of the next kd columns (syrk). U(i, j) is at
@@ -232,14 +232,16 @@ cdef int _band_cholesky(real* U, int ld, int n, int kd, int block, double* X, re
     of 64 rows runs at a fifteenth of its gemm's rate, and it was most of LAPACK's ?pbtrf here,
     which goes by blocks of 32 through a work array (bench/README.md). A wide update
     (SPLIT_UPDATE) is done in two parts of equal work, on `threads` threads (at most two):
-    OpenBLAS's own threads on these shapes made the step slower (bench/README.md). Returns LAPACK's info."""
+    OpenBLAS's own threads on these shapes made the step slower (bench/README.md). Only the
+    columns start ≤ j < stop are factorised (the later ones updated): see _halves_cholesky.
+    Returns LAPACK's info."""
     cdef int ib, w, info = 0, half, split, part
     cdef Py_ssize_t j0                  # (j0·ld reaches 1.4e9 on the longest strips, near 2³¹)
     cdef double row[BLOCK]
     cdef real* A12
-    j0 = 0
-    while j0 < n:
-        ib = min(block, <int> (n - j0))
+    j0 = start
+    while j0 < stop:
+        ib = min(block, <int> (stop - j0))
         info = _factor_block(&U[j0 + j0 * ld], ld, ib, X, row, inv)
         if info != 0:
             return info + <int> j0
@@ -275,13 +277,13 @@ cdef enum:
     SOLVE_BLOCK = 4
 
 
-cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
-    """x = U⁻ᵀ x."""
+cdef void _forward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssize_t kd, real* x) noexcept nogil:
+    """x = U⁻ᵀ x, over the columns j0 ≤ j < j1 (the rows above j0 already solved)."""
     cdef Py_ssize_t i, j, i0, l
     cdef const real* col
     cdef real acc[16]
     cdef real s
-    for j in range(n):
+    for j in range(j0, j1):
         col = &U[j * ld]
         i0 = max(j - kd, 0)
         for l in range(16):
@@ -303,16 +305,17 @@ cdef void _forward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) 
         x[j] = (x[j] - s) / col[j]
 
 
-cdef void _backward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x) noexcept nogil:
-    """x = U⁻¹ x."""
-    cdef Py_ssize_t i, j = n - 1, i0
+cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssize_t kd, real* x) noexcept nogil:
+    """x = U⁻¹ x, over the columns j1 > j ≥ j0 (the rows below j1 already solved; the columns'
+    terms taken from all rows above them)."""
+    cdef Py_ssize_t i, j = j1 - 1, i0
     cdef const real* c0
     cdef const real* c1
     cdef const real* c2
     cdef const real* c3
     cdef real t0, t1, t2, t3
     if kd >= SOLVE_BLOCK - 1:
-        while j >= SOLVE_BLOCK - 1:     # columns j − 3 … j
+        while j >= j0 + SOLVE_BLOCK - 1:    # columns j − 3 … j
             c3 = &U[j * ld]
             c2 = c3 - ld
             c1 = c2 - ld
@@ -329,13 +332,118 @@ cdef void _backward(const real* U, int ld, Py_ssize_t n, Py_ssize_t kd, real* x)
             for i in range(i0, j - 3):
                 x[i] = x[i] - ((c0[i] * t0 + c1[i] * t1) + (c2[i] * t2 + c3[i] * t3))
             j = j - SOLVE_BLOCK
-    while j >= 0:
+    while j >= j0:
         c0 = &U[j * ld]
         t0 = x[j] / c0[j]
         x[j] = t0
         for i in range(max(j - kd, 0), j):
             x[i] = x[i] - c0[i] * t0
         j = j - 1
+
+
+# A wide band's factor by halves. With kd consecutive positions s = [m, m + kd) of a band, the
+# positions before them (l) and after them (r) do not meet: in the order (l, r, s),
+#
+#     U = [U_l  0   W_l]     U_l, W_l: the band of l and s, factorised over l alone (the left
+#         [0    U_r W_r]     half); U_r, W_r: likewise the band of s and r, in reverse order (the
+#         [0    0   U_s]     right half); U_sᵀU_s = A_ss − W_lᵀW_l − W_rᵀW_r, the left half's
+#                            last kd columns once the right half's Schur part is added there.
+#
+# Each half is one thread's band factorisation and triangular solves, and only the kd × kd
+# separator is serial: the threads need not meet every block (an update split in two parts
+# does), and each sweeps its half of the factor, which two cores read at twice one's rate
+# once it has left the L3 cache (bench/README.md). The same parts run in turn on one thread,
+# so the factor does not depend on the threads. The halves take n + kd columns of storage:
+# the left half's m + kd, then the right half's n − m (its last kd, the separator, are made
+# the identity after the merge, so that its solves pass the separator's values through).
+
+
+cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sld,
+                     Py_ssize_t ncols, Py_ssize_t kd) noexcept nogil:
+    """Columns 0 ≤ j < ncols of the band S holds (kd + 1 rows a column from s0, sld apart) into
+    the factor's layout (pad zero rows above each column of kd + 1)."""
+    cdef Py_ssize_t i, j
+    for j in range(ncols):
+        for i in range(kd + 1):
+            F[pad + i + j * ldc] = <float> S[s0 + i + j * sld]
+
+
+cdef void _copy_reversed(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
+                         Py_ssize_t m, Py_ssize_t kd) noexcept nogil:
+    """The right half: positions m ≤ i < n of the band S holds, reversed (its position b is
+    n − 1 − b), into the factor's layout; the separator's own block (its last kd positions) zero."""
+    cdef Py_ssize_t a, b, p, i, j, nr = n - m, nR = n - m - kd
+    cdef float* col
+    for b in range(nr):
+        col = &F[pad + b * ldc]         # row a of column b at col[kd + a − b]
+        i = n - 1 - b
+        for p in range(kd + 1):
+            a = b - kd + p
+            j = n - 1 - a               # A(a, b) reversed is A(i, j), i ≤ j, in S at row kd + i − j
+            col[p] = <float> S[s0 + kd + i - j + j * sld] if 0 <= a < nR else 0.0
+
+
+cdef int _halves_cholesky(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
+                          Py_ssize_t m, Py_ssize_t kd, double* X, float* inv, float* work,
+                          int threads) noexcept nogil:
+    """The factor by halves of the band S holds (kd + 1 rows a column from s0, sld apart), the
+    separator at m. X, inv, work: _band_cholesky's scratch, twice over (one for each thread).
+    Returns 0, or LAPACK's info of the half that failed."""
+    cdef Py_ssize_t nl = m + kd, nr = n - m, nR = n - m - kd, a, b
+    cdef int ld = ldc - 1, block = pad + 1, part
+    cdef int info[2]
+    cdef float* Ul = &F[pad + kd]
+    cdef float* Ur = &F[nl * ldc + pad + kd]
+    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+        if part == 0:
+            _copy_band(F, ldc, pad, S, s0, sld, nl, kd)
+            info[0] = _band_cholesky(Ul, ld, nl, kd, block, X, inv, work, 1, 0, m)
+        else:
+            _copy_reversed(&F[nl * ldc], ldc, pad, S, s0, sld, n, m, kd)
+            info[1] = _band_cholesky(Ur, ld, nr, kd, block, &X[2 * BLOCK * BLOCK], &inv[BLOCK * BLOCK],
+                                     &work[BLOCK * kd], 1, 0, nR)
+    if info[0] != 0 or info[1] != 0:
+        return info[0] if info[0] != 0 else info[1]
+    for b in range(nR, nr):             # the right half's Schur part into the left's separator
+        for a in range(nR, b + 1):
+            Ul[(n - 1 - b) + (n - 1 - a) * ld] += Ur[a + b * ld]
+            Ur[a + b * ld] = 1.0 if a == b else 0.0
+    return _band_cholesky(Ul, ld, nl, kd, block, X, inv, work, threads, m, nl)
+
+
+cdef void _halves_solve(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd,
+                        double* b, float* x, int threads) noexcept nogil:
+    """b = A⁻¹b (b in the band's order) through the factor by halves; x: n + kd values of scratch."""
+    cdef Py_ssize_t nl = m + kd, nr = n - m, nR = n - m - kd, i
+    cdef int ld = ldc - 1, part
+    cdef const float* Ul = &F[pad + kd]
+    cdef const float* Ur = &F[nl * ldc + pad + kd]
+    cdef float* xl = x
+    cdef float* xr = &x[nl]
+    for i in range(nl):
+        xl[i] = <float> b[i]
+    for i in range(nr):
+        xr[i] = <float> b[n - 1 - i] if i < nR else 0.0
+    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+        if part == 0:
+            _forward(Ul, ld, 0, m, kd, xl)
+        else:
+            _forward(Ur, ld, 0, nr, kd, xr)     # (the separator's places: −W_rᵀy_r)
+    for i in range(kd):
+        xl[m + i] += xr[nr - 1 - i]
+    _forward(Ul, ld, m, nl, kd, xl)
+    _backward(Ul, ld, m, nl, kd, xl)
+    for i in range(kd):
+        xr[nr - 1 - i] = xl[m + i]
+    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+        if part == 0:
+            _backward(Ul, ld, 0, m, kd, xl)
+        else:
+            _backward(Ur, ld, 0, nr, kd, xr)
+    for i in range(nl):
+        b[i] = xl[i]
+    for i in range(nR):
+        b[n - 1 - i] = xr[i]
 
 
 cdef void* _kernel(capsule, str signature) except NULL:
@@ -371,6 +479,7 @@ cdef class Stepper:
     cdef double[::1] inv_d, work_d      # (likewise, for the double factor)
     cdef double[::1] block_scratch      # a block's triangle and its inverse in double (_factor_block)
     cdef bint single
+    cdef readonly Py_ssize_t halves     # a wide band factorised by halves: the separator's first position (0: one band)
     cdef int[::1] ipiv
     cdef bint chol
     cdef object factorize_sparse, solve_sparse
@@ -507,13 +616,20 @@ cdef class Stepper:
         self.rhs = np.zeros(self.n + self.nw)
         self.tmp = np.zeros(self.n * max(1, self.nw))      # band-order copies of nw columns at most
         self.single = self.kind == 1 and self.kd > OWN_BAND
-        self.fac32 = np.zeros(self.n * self.ldc if self.single else 1, dtype=np.float32)
+        # By halves (_halves_cholesky) where each is at least 1.5 kd long, and there is no
+        # border (whose rows, at the band's end, would make its Z = U⁻ᵀW fill a whole half)
+        self.halves = ((self.n - self.kd) // 2 if self.single and self.nw == 0 and self.n >= 4 * self.kd
+                       and L.get("band_halves", True) else 0)
+        twice = 2 if self.halves else 1
+        self.fac32 = np.zeros((self.n + (self.kd if self.halves else 0)) * self.ldc if self.single else 1,
+                              dtype=np.float32)
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
-        self.tmp32 = np.zeros(self.n * max(1, self.nw) if self.single else 1, dtype=np.float32)
+        self.tmp32 = np.zeros(max(self.n * max(1, self.nw), self.n + self.kd) if self.single else 1,
+                              dtype=np.float32)
         band = self.kind == 1
-        self.block_scratch = np.zeros(2 * BLOCK * BLOCK if band else 1)
-        self.inv32 = np.zeros(BLOCK * BLOCK if self.single else 1, dtype=np.float32)
-        self.work32 = np.zeros(BLOCK * self.kd if self.single else 1, dtype=np.float32)
+        self.block_scratch = np.zeros(twice * 2 * BLOCK * BLOCK if band else 1)
+        self.inv32 = np.zeros(twice * BLOCK * BLOCK if self.single else 1, dtype=np.float32)
+        self.work32 = np.zeros(twice * BLOCK * self.kd if self.single else 1, dtype=np.float32)
         self.inv_d = np.zeros(BLOCK * BLOCK if band and not self.single else 1)
         self.work_d = np.zeros(BLOCK * self.kd if band and not self.single else 1)
         self.saved = np.zeros(4 * self.N + self.m)
@@ -1010,18 +1126,21 @@ cdef class Stepper:
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
                 # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
                 # (they are memory-bound there) and factorise at twice the rate.
-                if self.single:         # (the pad rows: zeros since allocation, never written)
-                    for j in range(n):
-                        for i in range(kd + 1):
-                            self.fac32[self.pad + i + j * ldc] = <float> self.S[s0 + i + j * sld]
+                if self.halves:         # (the pad rows: zeros since allocation, never written)
+                    info = _halves_cholesky(&self.fac32[0], ldc, self.pad, &self.S[0], s0, sld, n, self.halves, kd,
+                                            &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads)
+                elif self.single:
+                    _copy_band(&self.fac32[0], ldc, self.pad, &self.S[0], s0, sld, n, kd)
                     info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads)
+                                          &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads,
+                                          0, n)
                 else:                   # (likewise, in double)
                     for j in range(n):
                         memcpy(&self.fac64[self.pad + j * ldc], &self.S[s0 + j * sld],
                                (kd + 1) * sizeof(double))
                     info = _band_cholesky(&self.fac64[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
-                                          &self.block_scratch[0], &self.inv_d[0], &self.work_d[0], self.nthreads)
+                                          &self.block_scratch[0], &self.inv_d[0], &self.work_d[0], self.nthreads,
+                                          0, n)
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
                 if self.kind == 1 and self._lu_storage():
@@ -1114,12 +1233,12 @@ cdef class Stepper:
                 for i in range(nw):
                     for p in range(nn):
                         self.tmp32[p] = <float> self.Y[i * n + self.r0 + p]
-                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.tmp32[0])
+                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, 0, nn, kd, &self.tmp32[0])
                     for p in range(nn):
                         self.Y[i * n + self.r0 + p] = self.tmp32[p]
             else:
                 for i in range(nw):
-                    _forward(&self.fac64[self.pad + kd + self.r0 * ldc], ldc - 1, nn, kd, &self.Y[i * n + self.r0])
+                    _forward(&self.fac64[self.pad + kd + self.r0 * ldc], ldc - 1, 0, nn, kd, &self.Y[i * n + self.r0])
         for j in range(nw):
             for i in range(nw):
                 c = 0.0
@@ -1137,9 +1256,9 @@ cdef class Stepper:
         elif self.single:
             self._single_solve(b, trans)
         elif trans == b'T':
-            _forward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b)
+            _forward(&self.fac64[self.pad + self.kd], self.ldc - 1, 0, self.n, self.kd, b)
         else:
-            _backward(&self.fac64[self.pad + self.kd], self.ldc - 1, self.n, self.kd, b)
+            _backward(&self.fac64[self.pad + self.kd], self.ldc - 1, 0, self.n, self.kd, b)
 
     # A wide band's single-precision factor: U(i, j) at fac32[pad + kd + i + j·(ldc − 1)], a
     # dense matrix of leading dimension ldc − 1 as in dpbtrf's layout.
@@ -1151,9 +1270,9 @@ cdef class Stepper:
         for i in range(self.n):
             x[i] = <float> b[i]
         if trans == b'T':
-            _forward(U, self.ldc - 1, self.n, self.kd, x)
+            _forward(U, self.ldc - 1, 0, self.n, self.kd, x)
         else:
-            _backward(U, self.ldc - 1, self.n, self.kd, x)
+            _backward(U, self.ldc - 1, 0, self.n, self.kd, x)
         for i in range(self.n):
             b[i] = x[i]
 
@@ -1208,7 +1327,11 @@ cdef class Stepper:
         for c in range(nrhs):               # into the band's order, all columns at once
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
-        if self.chol:
+        if self.chol and self.halves:
+            for c in range(nrhs):
+                _halves_solve(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp[c * n],
+                              &self.tmp32[0], self.nthreads)
+        elif self.chol:
             for c in range(nrhs):
                 self._triangular(&self.tmp[c * n], b'T')
                 self._triangular(&self.tmp[c * n], b'N')

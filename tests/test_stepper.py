@@ -22,8 +22,8 @@ def plate(damping="none", n1=4, n2=2, g=-9.81):
                       gravity=(0, 0, g), damping=DAMPING[damping])
 
 
-def mechanism(joint="fixed", orientation="euler-parameters", damping="quadratic", axis=(0.0, 1.0, 0.0), n2=2):
-    p = plate(damping, n2=n2)
+def mechanism(joint="fixed", orientation="euler-parameters", damping="quadratic", axis=(0.0, 1.0, 0.0), n2=2, n1=4):
+    p = plate(damping, n1=n1, n2=n2)
     offset = (0.0015, 0.0015, 0.0187)
     body = RigidBody(0.26, (82.1e-6, 72.9e-6, 149e-6), tuple(np.array([0.4, 0.1, 0.0]) + offset), (0.4, 0.1),
                      joint, offset, axis, orientation)
@@ -172,6 +172,32 @@ def test_a_wide_band_s_factor_is_the_same_on_one_thread_and_two(n1, n2):
         error, _ = newton_solve_error(system, st, layout, state, bp, gp)
         assert 1e-8 < error < 1e-5
     assert np.array_equal(x[1], x[2])
+
+
+@pytest.mark.parametrize("n1,n2", [(16, 8), (6, 12)])
+def test_a_long_wide_band_is_factorised_by_halves_as_well_as_in_one(n1, n2):
+    # Its halves on either side of kd positions (the separator) are factorised and solved on a
+    # thread each, the separator last. Against a dense double solve, both ways: single
+    # precision's round-off (4e-7 to 1.4e-6 measured), not a misplaced separator term, which
+    # would be of the order of x. 16 × 8: n = 1728, kd = 131, the separator at 798; 6 × 12:
+    # 936, 155, at 390.
+    system = plate("quadratic", n1=n1, n2=n2)
+    state, bp, gp = falling(system)
+    for halves in (True, False):
+        layout = system.step_layout(storage="banded", threads=2)
+        layout["band_halves"] = halves
+        st = Stepper(layout)
+        assert st.halves == ((system.n - layout["storage"].kd) // 2 if halves else 0)
+        error, _ = newton_solve_error(system, st, layout, state, bp, gp)
+        assert 1e-8 < error < 1e-5
+
+
+def test_only_a_band_without_a_border_and_long_enough_goes_by_halves():
+    # A body's border rows are at the band's end: by halves, its Z = U⁻ᵀW would fill a half.
+    # A band shorter than 4kd keeps one factor (a 4 × 6 plate: n = 336, kd = 107).
+    assert Stepper(mechanism("fixed", n1=16, n2=8).step_layout(storage="banded")).halves == 0
+    assert Stepper(plate(n1=4, n2=6).step_layout(storage="banded")).halves == 0
+    assert Stepper(plate(n1=16, n2=8).step_layout(storage="banded")).halves > 0
 
 
 def test_the_compiled_step_keeps_a_symmetric_band_further_than_the_python_solvers(monkeypatch):
