@@ -371,16 +371,26 @@ cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sl
 cdef void _copy_reversed(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
                          Py_ssize_t m, Py_ssize_t kd) noexcept nogil:
     """The right half: positions m ≤ i < n of the band S holds, reversed (its position b is
-    n − 1 − b), into the factor's layout; the separator's own block (its last kd positions) zero."""
-    cdef Py_ssize_t a, b, p, i, j, nr = n - m, nR = n - m - kd
+    n − 1 − b), into the factor's layout; the separator's own block (its last kd positions) zero.
+    A transpose: S's entry (i, j), i ≤ j, is the half's (n − 1 − j, n − 1 − i). S's columns are
+    read by groups of 16, so that each of the half's columns gets 16 entries in a row (a cache
+    line) from lines that the next rows read too: entry by entry it was a third of the step's
+    factorisation at 64 × 32."""
+    cdef Py_ssize_t b, p, i, j, j0, j1, nr = n - m, nR = n - m - kd
     cdef float* col
-    for b in range(nr):
-        col = &F[pad + b * ldc]         # row a of column b at col[kd + a − b]
-        i = n - 1 - b
-        for p in range(kd + 1):
-            a = b - kd + p
-            j = n - 1 - a               # A(a, b) reversed is A(i, j), i ≤ j, in S at row kd + i − j
-            col[p] = <float> S[s0 + kd + i - j + j * sld] if 0 <= a < nR else 0.0
+    for b in range(nr):                 # the zeros: rows above the first column, and the separator's block
+        col = &F[pad + b * ldc]         # (row a of column b at col[kd + a − b])
+        for p in range(max(kd - b, 0)):
+            col[p] = 0.0
+        for p in range(max(nR - b + kd, 0), kd + 1):
+            col[p] = 0.0
+    for j0 in range(m + kd, n, 16):     # S's columns in the right half (those of the separator: its block)
+        j1 = min(j0 + 16, n)
+        for i in range(max(j0 - kd, m), j1):
+            b = n - 1 - i
+            col = &F[pad + kd - b + b * ldc]        # (row a at col[a])
+            for j in range(max(j0, i), min(j1, i + kd + 1)):
+                col[n - 1 - j] = <float> S[s0 + kd + i - j + j * sld]
 
 
 cdef int _halves_cholesky(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
