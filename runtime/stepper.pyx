@@ -356,6 +356,8 @@ cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssiz
 # so the factor does not depend on the threads. The halves take n + kd columns of storage:
 # the left half's m + kd, then the right half's n − m (its last kd, the separator, are made
 # the identity after the merge, so that its solves pass the separator's values through).
+# The element blocks are scattered straight into that storage (Stepper.fmap): the band S in
+# double is made only for LU, should Cholesky fail, and for checks (newton_matrix).
 
 
 cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sld,
@@ -368,37 +370,11 @@ cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sl
             F[pad + i + j * ldc] = <float> S[s0 + i + j * sld]
 
 
-cdef void _copy_reversed(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
-                         Py_ssize_t m, Py_ssize_t kd) noexcept nogil:
-    """The right half: positions m ≤ i < n of the band S holds, reversed (its position b is
-    n − 1 − b), into the factor's layout; the separator's own block (its last kd positions) zero.
-    A transpose: S's entry (i, j), i ≤ j, is the half's (n − 1 − j, n − 1 − i). S's columns are
-    read by groups of 16, so that each of the half's columns gets 16 entries in a row (a cache
-    line) from lines that the next rows read too: entry by entry it was a third of the step's
-    factorisation at 64 × 32."""
-    cdef Py_ssize_t b, p, i, j, j0, j1, nr = n - m, nR = n - m - kd
-    cdef float* col
-    for b in range(nr):                 # the zeros: rows above the first column, and the separator's block
-        col = &F[pad + b * ldc]         # (row a of column b at col[kd + a − b])
-        for p in range(max(kd - b, 0)):
-            col[p] = 0.0
-        for p in range(max(nR - b + kd, 0), kd + 1):
-            col[p] = 0.0
-    for j0 in range(m + kd, n, 16):     # S's columns in the right half (those of the separator: its block)
-        j1 = min(j0 + 16, n)
-        for i in range(max(j0 - kd, m), j1):
-            b = n - 1 - i
-            col = &F[pad + kd - b + b * ldc]        # (row a at col[a])
-            for j in range(max(j0, i), min(j1, i + kd + 1)):
-                col[n - 1 - j] = <float> S[s0 + kd + i - j + j * sld]
-
-
-cdef int _halves_cholesky(float* F, int ldc, int pad, const double* S, int s0, int sld, Py_ssize_t n,
-                          Py_ssize_t m, Py_ssize_t kd, double* X, float* inv, float* work,
-                          int threads) noexcept nogil:
-    """The factor by halves of the band S holds (kd + 1 rows a column from s0, sld apart), the
-    separator at m. X, inv, work: _band_cholesky's scratch, twice over (one for each thread).
-    Returns 0, or LAPACK's info of the half that failed."""
+cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, double* X,
+                          float* inv, float* work, int threads) noexcept nogil:
+    """The factor by halves in place, the separator at m (F holds the matrix in the halves'
+    layout: _halves_positions). X, inv, work: _band_cholesky's scratch, twice over (one for each
+    thread). Returns 0, or LAPACK's info of the half that failed."""
     cdef Py_ssize_t nl = m + kd, nr = n - m, nR = n - m - kd, a, b
     cdef int ld = ldc - 1, block = pad + 1, part
     cdef int info[2]
@@ -406,10 +382,8 @@ cdef int _halves_cholesky(float* F, int ldc, int pad, const double* S, int s0, i
     cdef float* Ur = &F[nl * ldc + pad + kd]
     for part in prange(2, num_threads=min(threads, 2), schedule="static"):
         if part == 0:
-            _copy_band(F, ldc, pad, S, s0, sld, nl, kd)
             info[0] = _band_cholesky(Ul, ld, nl, kd, block, X, inv, work, 1, 0, m)
         else:
-            _copy_reversed(&F[nl * ldc], ldc, pad, S, s0, sld, n, m, kd)
             info[1] = _band_cholesky(Ur, ld, nr, kd, block, &X[2 * BLOCK * BLOCK], &inv[BLOCK * BLOCK],
                                      &work[BLOCK * kd], 1, 0, nR)
     if info[0] != 0 or info[1] != 0:
@@ -481,6 +455,7 @@ cdef class Stepper:
     cdef int sld, s0                    # S's band: rows a column, and where its upper triangle starts
     cdef int pad, ldc                   # Cholesky's compact band: zero rows above it, column length
     cdef const long[:, :, ::1] kmap
+    cdef const long[:, :, ::1] fmap     # by halves: each element entry's place in the factor's storage (−1: none)
     cdef const long[::1] perm
     cdef double[::1] S, fac, tmp
     cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
@@ -631,6 +606,8 @@ cdef class Stepper:
         self.halves = ((self.n - self.kd) // 2 if self.single and self.nw == 0 and self.n >= 4 * self.kd
                        and L.get("band_halves", True) else 0)
         twice = 2 if self.halves else 1
+        if self.halves:
+            self.fmap = self._halves_positions()
         self.fac32 = np.zeros((self.n + (self.kd if self.halves else 0)) * self.ldc if self.single else 1,
                               dtype=np.float32)
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
@@ -656,6 +633,25 @@ cdef class Stepper:
         self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
+
+    def _halves_positions(self):
+        """Each element entry's place in the factor's storage by halves, from its place in S (−1:
+        none, or below the diagonal, which Cholesky does not read): A(i, j), i ≤ j, is the left
+        half's while j < m + kd, else the right half's (n − 1 − j, n − 1 − i), in the same row
+        of the band (kd + i − j). (A loop: NumPy's temporaries were the run's peak of memory.)"""
+        cdef long[:, :, ::1] out = np.empty((self.ne, 48, 48), dtype=np.int_)
+        cdef Py_ssize_t e, a, b, n = self.n, kd = self.kd, m = self.halves, ldc = self.ldc
+        cdef long q, row, i, j
+        for e in range(self.ne):
+            for a in range(48):
+                for b in range(48):
+                    q = self.kmap[e, a, b]
+                    row, j = q % self.sld - self.s0, q // self.sld
+                    i = j - kd + row
+                    out[e, a, b] = (-1 if q < 0 or row < 0 or row > kd else
+                                    self.pad + row + j * ldc if j < m + kd else
+                                    (m + kd + n - 1 - i) * ldc + self.pad + row)
+        return out
 
     # ------------------------------------------------------------------ the plate
     cdef void _gather(self, const double* u, const double* v, const double* acc) noexcept nogil:
@@ -773,7 +769,9 @@ cdef class Stepper:
         memset(&self.rQ[0], 0, self.n * sizeof(double))
         memset(&self.rM[0], 0, self.n * sizeof(double))
         memset(&self.rD[0], 0, self.n * sizeof(double))
-        if tangent:
+        if tangent and self.halves:     # (the factor's storage itself: see fmap)
+            memset(&self.fac32[0], 0, self.fac32.shape[0] * sizeof(float))
+        elif tangent:
             memset(&self.S[0], 0, self.S.shape[0] * sizeof(double))
         for e in range(self.ne):
             f = self._damping(e, Qd)
@@ -794,14 +792,35 @@ cdef class Stepper:
                     K[i] = K[i] + gp * self.alpha * (&self.Me[0, 0])[i]
             elif self.damping == D_QUADRATIC or self.damping == D_QUADRATIC_MASS:
                 self._damping_jacobian(e, f, gp, K)
-            for i in range(48):
-                for j in range(48):
-                    p = self.kmap[e, i, j]
-                    if p >= 0:
-                        self.S[p] += K[i * 48 + j]
+            if self.halves:
+                for i in range(48):
+                    for j in range(48):
+                        p = self.fmap[e, i, j]
+                        if p >= 0:
+                            self.fac32[p] += <float> K[i * 48 + j]
+            else:
+                self._scatter(e)
         for k in range(self.n):
             power += self.rD[k] * v[k]
         return power
+
+    cdef void _scatter(self, Py_ssize_t e) noexcept nogil:
+        """Element e's Newton matrix block (Ke, once _plate has made it) into S."""
+        cdef Py_ssize_t i, j
+        cdef long p
+        cdef const double* K = &self.Ke[e, 0, 0]
+        for i in range(48):
+            for j in range(48):
+                p = self.kmap[e, i, j]
+                if p >= 0:
+                    self.S[p] += K[i * 48 + j]
+
+    cdef void _assemble_s(self) noexcept nogil:
+        """S from the element blocks, where a band by halves took them straight into its factor."""
+        cdef Py_ssize_t e
+        memset(&self.S[0], 0, self.S.shape[0] * sizeof(double))
+        for e in range(self.ne):
+            self._scatter(e)
 
     cdef void _damping_jacobian(self, Py_ssize_t e, double f, double gp, double* K) noexcept nogil:
         """γ′ ∂Q_d/∂ė of the quadratic drag (f = α1 + α2|v_C|) or the quadratic-mass model
@@ -1034,6 +1053,8 @@ cdef class Stepper:
         (q, v, q̈, λ), for checks against the Python assembly (StorageMap.to_dense)."""
         self.have_factor = False            # the border is overwritten: the factor no longer matches it
         self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, 1.0, True, exact, bp, gp)
+        if self.halves:
+            self._assemble_s()
         n, nw = self.n, self.nw
         return (np.array(self.S), np.array(self.W[:n * nw]).reshape(nw, n).T,
                 np.array(self.Cc[:nw * nw]).reshape(nw, nw).T)
@@ -1044,7 +1065,8 @@ cdef class Stepper:
         factor a step would use, for checks of the factorisations and solves."""
         cdef double[::1] x = np.array(b, dtype=float)
         cdef int failed
-        self.newton_matrix(q, v, acc, lam, bp, gp)
+        self.have_factor = False
+        self._residual(&q[0], &v[0], &acc[0], &lam[0] if self.m else NULL, 1.0, True, True, bp, gp)
         with nogil:
             failed = self._factorize()
         self._raise_pending()
@@ -1136,8 +1158,8 @@ cdef class Stepper:
                 # iteration, which its round-off (|I − P⁻¹S| ≈ 3e-4 at 32 × 16) slows no more
                 # than a step's staleness does (0.1–0.3), and its solves sweep half the memory
                 # (they are memory-bound there) and factorise at twice the rate.
-                if self.halves:         # (the pad rows: zeros since allocation, never written)
-                    info = _halves_cholesky(&self.fac32[0], ldc, self.pad, &self.S[0], s0, sld, n, self.halves, kd,
+                if self.halves:         # (the matrix is there already: _plate)
+                    info = _halves_cholesky(&self.fac32[0], ldc, self.pad, n, self.halves, kd,
                                             &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads)
                 elif self.single:
                     _copy_band(&self.fac32[0], ldc, self.pad, &self.S[0], s0, sld, n, kd)
@@ -1153,6 +1175,8 @@ cdef class Stepper:
                                           0, n)
             if info != 0:           # not positive definite: LU of the same matrix
                 self.chol = False
+                if self.halves:
+                    self._assemble_s()
                 if self.kind == 1 and self._lu_storage():
                     return 2
                 if self.kind == 1 and sld != ldab:

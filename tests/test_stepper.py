@@ -130,8 +130,9 @@ def falling(system, steps=10):
 
 def newton_solve_error(system, st, layout, state, bp, gp):
     """max |x − x_ref| / max |x_ref| of the stepper's solution of a Newton system against a
-    dense double solve, and the plate block's least eigenvalue."""
-    A, plate_block = dense_newton_matrix(st, layout, state, bp, gp)
+    dense double solve, and the plate block's least eigenvalue (the matrix from a stepper of its
+    own, so that st solves from what its step assembles)."""
+    A, plate_block = dense_newton_matrix(Stepper(layout), layout, state, bp, gp)
     b = rng.standard_normal(A.shape[0])
     ref = np.linalg.solve(A, b)
     error = np.abs(st.solve_newton(*state, bp, gp, b) - ref).max() / np.abs(ref).max()
@@ -219,14 +220,17 @@ def test_the_compiled_step_keeps_a_symmetric_band_further_than_the_python_solver
     assert symmetric.step_layout()["storage"].kind == "sparse"
 
 
-@pytest.mark.parametrize("n2", [2, 6])
-def test_an_indefinite_band_falls_back_to_lu_and_cholesky_comes_back(n2):
+@pytest.mark.parametrize("n1,n2", [(4, 2), (4, 6), (16, 8)])
+def test_an_indefinite_band_falls_back_to_lu_and_cholesky_comes_back(n1, n2):
     # A random state's Newton matrix is indefinite: Cholesky fails and the band's LU (double)
     # solves it; the falling plate's matrix after it is positive definite, and Cholesky solves
     # it again (its blocks read the zero rows above the band, which LU's storage does not hold).
-    system = plate("quadratic", n2=n2)
+    # 16 × 8: a band by halves, whose element blocks went straight into its factor's storage:
+    # LU's matrix is assembled again from them.
+    system = plate("quadratic", n1=n1, n2=n2)
     layout = system.step_layout(storage="banded")
     st = Stepper(layout)
+    assert (st.halves > 0) == (n1 == 16)
     q, v, acc, lam = random_state(system)
     error, least = newton_solve_error(system, st, layout, (q, v, acc, lam), 3.1e5, 1.2e3)
     assert least < 0 and error < 1e-9
