@@ -456,6 +456,8 @@ cdef class Stepper:
     cdef int pad, ldc                   # Cholesky's compact band: zero rows above it, column length
     cdef const long[:, :, ::1] kmap
     cdef const long[:, :, ::1] fmap     # by halves: each element entry's place in the factor's storage (−1: none)
+    cdef const long[:, ::1] half_elements   # by halves: the elements with entries in each half (its first nhalf)
+    cdef long nhalf[2]
     cdef const long[::1] perm
     cdef double[::1] S, fac, tmp
     cdef float[::1] fac32, tmp32        # a wide band's Cholesky factor in single precision
@@ -608,6 +610,11 @@ cdef class Stepper:
         twice = 2 if self.halves else 1
         if self.halves:
             self.fmap = self._halves_positions()
+            fm = np.asarray(self.fmap).reshape(self.ne, -1)
+            split = (self.halves + self.kd) * self.ldc
+            held = [((fm >= 0) & (fm < split)).any(axis=1), (fm >= split).any(axis=1)]
+            self.half_elements = np.array([np.pad(np.flatnonzero(h), (0, self.ne - h.sum())) for h in held])
+            self.nhalf[0], self.nhalf[1] = held[0].sum(), held[1].sum()
         self.fac32 = np.zeros((self.n + (self.kd if self.halves else 0)) * self.ldc if self.single else 1,
                               dtype=np.float32)
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
@@ -769,9 +776,7 @@ cdef class Stepper:
         memset(&self.rQ[0], 0, self.n * sizeof(double))
         memset(&self.rM[0], 0, self.n * sizeof(double))
         memset(&self.rD[0], 0, self.n * sizeof(double))
-        if tangent and self.halves:     # (the factor's storage itself: see fmap)
-            memset(&self.fac32[0], 0, self.fac32.shape[0] * sizeof(float))
-        elif tangent:
+        if tangent and not self.halves:
             memset(&self.S[0], 0, self.S.shape[0] * sizeof(double))
         for e in range(self.ne):
             f = self._damping(e, Qd)
@@ -792,14 +797,10 @@ cdef class Stepper:
                     K[i] = K[i] + gp * self.alpha * (&self.Me[0, 0])[i]
             elif self.damping == D_QUADRATIC or self.damping == D_QUADRATIC_MASS:
                 self._damping_jacobian(e, f, gp, K)
-            if self.halves:
-                for i in range(48):
-                    for j in range(48):
-                        p = self.fmap[e, i, j]
-                        if p >= 0:
-                            self.fac32[p] += <float> K[i * 48 + j]
-            else:
+            if not self.halves:
                 self._scatter(e)
+        if tangent and self.halves:
+            self._scatter_halves()
         for k in range(self.n):
             power += self.rD[k] * v[k]
         return power
@@ -814,6 +815,28 @@ cdef class Stepper:
                 p = self.kmap[e, i, j]
                 if p >= 0:
                     self.S[p] += K[i * 48 + j]
+
+    cdef void _scatter_halves(self) noexcept nogil:
+        """The element blocks (Ke, once _plate has made them) into the factor's storage by halves
+        (fmap), each half cleared and summed by a thread of its own: the halves are apart in
+        memory, so the sums do not depend on the threads (one thread did both at half the rate)."""
+        cdef Py_ssize_t part, k, e, i, split = (self.halves + self.kd) * self.ldc
+        cdef long p
+        cdef const double* K
+        cdef const long* where
+        for part in prange(2, num_threads=min(self.nthreads, 2), schedule="static"):
+            if part == 0:
+                memset(&self.fac32[0], 0, split * sizeof(float))
+            else:
+                memset(&self.fac32[split], 0, (self.fac32.shape[0] - split) * sizeof(float))
+            for k in range(self.nhalf[part]):
+                e = self.half_elements[part, k]
+                K = &self.Ke[e, 0, 0]
+                where = &self.fmap[e, 0, 0]
+                for i in range(48 * 48):
+                    p = where[i]
+                    if p >= 0 and (p < split) == (part == 0):
+                        self.fac32[p] += <float> K[i]
 
     cdef void _assemble_s(self) noexcept nogil:
         """S from the element blocks, where a band by halves took them straight into its factor."""
