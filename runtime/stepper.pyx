@@ -233,8 +233,9 @@ cdef int _band_cholesky(real* U, int ld, Py_ssize_t n, int kd, int block, double
     which goes by blocks of 32 through a work array (bench/README.md). A wide update
     (SPLIT_UPDATE) is done in two parts of equal work, on `threads` threads (at most two):
     OpenBLAS's own threads on these shapes made the step slower (bench/README.md). Only the
-    columns start ≤ j < stop are factorised (the later ones updated): see _halves_cholesky.
-    Returns LAPACK's info."""
+    columns start ≤ j < stop are factorised, and the kd columns after each block updated (those
+    before start factorised already, their updates made): see _halves_cholesky. Returns
+    LAPACK's info."""
     cdef int ib, w, info = 0, half, split, part
     cdef Py_ssize_t j0                  # (j0·ld reaches 1.4e9 on the longest strips, near 2³¹)
     cdef double row[BLOCK]
@@ -356,8 +357,9 @@ cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssiz
 # so the factor does not depend on the threads. The halves take n + kd columns of storage:
 # the left half's m + kd, then the right half's n − m (its last kd, the separator, are made
 # the identity after the merge, so that its solves pass the separator's values through).
-# The element blocks are scattered straight into that storage (Stepper.fmap): the band S in
-# double is made only for LU, should Cholesky fail, and for checks (newton_matrix).
+# The element blocks are scattered straight into that storage (Stepper.fmap), so their sums
+# are single precision (not a double sum rounded once): the band S in double is made only for
+# LU, should Cholesky fail, and for checks (newton_matrix; its memory is not touched before).
 
 
 cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sld,
@@ -374,7 +376,7 @@ cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m
                           float* inv, float* work, int threads) noexcept nogil:
     """The factor by halves in place, the separator at m (F holds the matrix in the halves'
     layout: _halves_positions). X, inv, work: _band_cholesky's scratch, twice over (one for each
-    thread). Returns 0, or LAPACK's info of the half that failed."""
+    thread). Returns 0, or a failed half's LAPACK info (a position in that half's order)."""
     cdef Py_ssize_t nl = m + kd, nr = n - m, nR = n - m - kd, a, b
     cdef int ld = ldc - 1, block = pad + 1, part
     cdef int info[2]
@@ -762,7 +764,8 @@ cdef class Stepper:
     cdef double _plate(self, const double* u, const double* v, const double* acc, bint tangent, bint exact,
                        double bp, double gp) noexcept nogil:
         """Plate rows of the residual into rQ (internal), rM (mass), rD (damping); with
-        `tangent`, K + β′M + γ′C scattered into the storage S. Returns the damping power."""
+        `tangent`, K + β′M + γ′C scattered into the storage S (by halves: into the factor's
+        storage, which then no longer holds a factor). Returns the damping power."""
         cdef Py_ssize_t e, i, j, k
         cdef long p
         cdef double Qd[48]
@@ -801,6 +804,7 @@ cdef class Stepper:
                 self._scatter(e)
         if tangent and self.halves:
             self._scatter_halves()
+            self.have_factor = False
         for k in range(self.n):
             power += self.rD[k] * v[k]
         return power

@@ -156,19 +156,23 @@ def test_the_band_factors_solve_newton_systems(n1, n2, body):
     assert (1e-8 < error < 1e-5) if single else error < 1e-10
 
 
+@pytest.mark.parametrize("halves", [False, True])
 @pytest.mark.parametrize("n1,n2", [(16, 8), (6, 12)])
-def test_a_wide_band_s_factor_is_the_same_on_one_thread_and_two(n1, n2):
+def test_a_wide_band_s_factor_is_the_same_on_one_thread_and_two(n1, n2, halves):
     # From 128 columns a block's update is done in two parts of equal work, on two threads
     # where there are two: the same parts on one thread, so the same numbers to the last bit.
-    # 131 wide (16 × 8: the last blocks' updates narrower than 128, one syrk each) and 167 (6 × 12).
+    # 131 wide (16 × 8: the last blocks' updates narrower than 128, one syrk each) and 155 (6 × 12);
+    # in one band, or by halves (each half on a thread, the separator's updates narrower).
     system = plate("quadratic", n1=n1, n2=n2)
     state, bp, gp = falling(system)
     b = rng.standard_normal(system.n)
     x = {}
     for threads in (1, 2):
         layout = system.step_layout(storage="banded", threads=threads)
+        layout["band_halves"] = halves
         assert layout["storage"].kd >= 128
         st = Stepper(layout)
+        assert (st.halves > 0) == halves
         x[threads] = st.solve_newton(*state, bp, gp, b)
         error, _ = newton_solve_error(system, st, layout, state, bp, gp)
         assert 1e-8 < error < 1e-5
@@ -191,6 +195,29 @@ def test_a_long_wide_band_is_factorised_by_halves_as_well_as_in_one(n1, n2):
         assert st.halves == ((system.n - layout["storage"].kd) // 2 if halves else 0)
         error, _ = newton_solve_error(system, st, layout, state, bp, gp)
         assert 1e-8 < error < 1e-5
+
+
+def test_a_band_by_halves_takes_the_same_steps_as_one_band():
+    # By halves, a new matrix goes into the factor's storage when it is made, not when it is
+    # factorised (the stepper then forgets its factor). 40 steps of a falling 16 × 8 plate, four
+    # of them full Newton, by halves and in one band: each step within tol·length of its
+    # solution, and about as many iterations (a factor of another matrix would cost many more).
+    system = plate("quadratic", n1=16, n2=8)
+    runs, iterations = {}, {}
+    for halves in (True, False):
+        integ = Integrator(system, 2e-3, 0.8)
+        layout = system.step_layout()
+        layout["band_halves"] = halves
+        integ._stepper = Stepper(layout)
+        assert (integ._stepper.halves > 0) == halves
+        s = integ.initial_state()
+        with single_thread_blas():
+            for k in range(40):
+                integ.newton = "full" if 10 <= k < 14 else "modified"
+                s = integ.advance(s, 2e-3)
+        runs[halves], iterations[halves] = s.u, integ.timing.iterations
+    assert np.abs(runs[True] - runs[False]).max() < 20 * 1e-8 * system.length
+    assert abs(iterations[True] - iterations[False]) <= 0.05 * iterations[False]
 
 
 def test_only_a_band_without_a_border_and_long_enough_goes_by_halves():
