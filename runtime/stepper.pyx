@@ -362,16 +362,6 @@ cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssiz
 # LU, should Cholesky fail, and for checks (newton_matrix; its memory is not touched before).
 
 
-cdef void _copy_band(float* F, int ldc, int pad, const double* S, int s0, int sld,
-                     Py_ssize_t ncols, Py_ssize_t kd) noexcept nogil:
-    """Columns 0 ≤ j < ncols of the band S holds (kd + 1 rows a column from s0, sld apart) into
-    the factor's layout (pad zero rows above each column of kd + 1)."""
-    cdef Py_ssize_t i, j
-    for j in range(ncols):
-        for i in range(kd + 1):
-            F[pad + i + j * ldc] = <float> S[s0 + i + j * sld]
-
-
 cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, double* X,
                           float* inv, float* work, int threads) noexcept nogil:
     """The factor by halves in place, the separator at m (F holds the matrix in the halves'
@@ -766,8 +756,7 @@ cdef class Stepper:
         """Plate rows of the residual into rQ (internal), rM (mass), rD (damping); with
         `tangent`, K + β′M + γ′C scattered into the storage S (by halves: into the factor's
         storage, which then no longer holds a factor). Returns the damping power."""
-        cdef Py_ssize_t e, i, j, k
-        cdef long p
+        cdef Py_ssize_t e, i, k
         cdef double Qd[48]
         cdef double Ma[48]
         cdef double f, power = 0.0
@@ -1188,8 +1177,10 @@ cdef class Stepper:
                 if self.halves:         # (the matrix is there already: _plate)
                     info = _halves_cholesky(&self.fac32[0], ldc, self.pad, n, self.halves, kd,
                                             &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads)
-                elif self.single:
-                    _copy_band(&self.fac32[0], ldc, self.pad, &self.S[0], s0, sld, n, kd)
+                elif self.single:       # (the pad rows: zeros since allocation, never written)
+                    for j in range(n):
+                        for i in range(kd + 1):
+                            self.fac32[self.pad + i + j * ldc] = <float> self.S[s0 + i + j * sld]
                     info = _band_cholesky(&self.fac32[self.pad + kd], ldc - 1, n, kd, self.pad + 1,
                                           &self.block_scratch[0], &self.inv32[0], &self.work32[0], self.nthreads,
                                           0, n)
