@@ -354,7 +354,10 @@ cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssiz
 # separator is serial: the threads need not meet every block (an update split in two parts
 # does), and each sweeps its half of the factor, which two cores read at twice one's rate
 # once it has left the L3 cache (bench/README.md). The same parts run in turn on one thread,
-# so the factor does not depend on the threads. The halves take n + kd columns of storage:
+# so the factor does not depend on the threads. A body's border is kept where its plate rows
+# are the right half's own (a tip body's): its Z = U⁻ᵀW is then zero in the left half, and
+# each of its columns costs a sweep of the right half (_half_border). The halves take n + kd
+# columns of storage:
 # the left half's m + kd, then the right half's n − m (its last kd, the separator, are made
 # the identity after the merge, so that its solves pass the separator's values through).
 # The element blocks are scattered straight into that storage (Stepper.fmap), so their sums
@@ -387,27 +390,37 @@ cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m
     return _band_cholesky(Ul, ld, nl, kd, block, X, inv, work, threads, m, nl)
 
 
-cdef void _halves_solve(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd,
-                        double* b, float* x, int threads) noexcept nogil:
-    """b = A⁻¹b (b in the band's order) through the factor by halves; x: n + kd values of scratch."""
-    cdef Py_ssize_t nl = m + kd, nr = n - m, nR = n - m - kd, i
+cdef void _halves_forward(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
+                          int threads, bint left) noexcept nogil:
+    """x = U⁻ᵀx in the halves' layout: the left half's m + kd values, then the right half's
+    n − m, whose last kd (the separator's places) must be zero. Without `left`, the left
+    half's first m values are zero and stay so (a border's columns)."""
+    cdef Py_ssize_t nl = m + kd, nr = n - m, i
     cdef int ld = ldc - 1, part
     cdef const float* Ul = &F[pad + kd]
     cdef const float* Ur = &F[nl * ldc + pad + kd]
     cdef float* xl = x
     cdef float* xr = &x[nl]
-    for i in range(nl):
-        xl[i] = <float> b[i]
-    for i in range(nr):
-        xr[i] = <float> b[n - 1 - i] if i < nR else 0.0
-    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
+    for part in prange(2, num_threads=min(threads, 2) if left else 1, schedule="static"):
         if part == 0:
-            _forward(Ul, ld, 0, m, kd, xl)
+            if left:
+                _forward(Ul, ld, 0, m, kd, xl)
         else:
             _forward(Ur, ld, 0, nr, kd, xr)     # (the separator's places: −W_rᵀy_r)
     for i in range(kd):
         xl[m + i] += xr[nr - 1 - i]
     _forward(Ul, ld, m, nl, kd, xl)
+
+
+cdef void _halves_backward(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
+                           int threads) noexcept nogil:
+    """x = U⁻¹x in the halves' layout (the right half's separator places: anything)."""
+    cdef Py_ssize_t nl = m + kd, nr = n - m, i
+    cdef int ld = ldc - 1, part
+    cdef const float* Ul = &F[pad + kd]
+    cdef const float* Ur = &F[nl * ldc + pad + kd]
+    cdef float* xl = x
+    cdef float* xr = &x[nl]
     _backward(Ul, ld, m, nl, kd, xl)
     for i in range(kd):
         xr[nr - 1 - i] = xl[m + i]
@@ -416,10 +429,26 @@ cdef void _halves_solve(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize
             _backward(Ul, ld, 0, m, kd, xl)
         else:
             _backward(Ur, ld, 0, nr, kd, xr)
-    for i in range(nl):
-        b[i] = xl[i]
-    for i in range(nR):
-        b[n - 1 - i] = xr[i]
+
+
+cdef void _border_step(real* t, const double* Y, Py_ssize_t ny, Py_ssize_t y0, Py_ssize_t y1, int nw, double* z,
+                       double* Sig, int* ipiv) noexcept nogil:
+    """The border's part of a solve through Z = U⁻ᵀW (Y's nw columns, ny apart, rows y0 ≤ p < y1),
+    between the forward and the backward sweep: z = Σ⁻¹(z − Zᵀt), then t −= Zz."""
+    cdef Py_ssize_t i, p
+    cdef int one = 1, info = 0
+    cdef char trans = b'N'
+    cdef double c
+    for i in range(nw):
+        c = 0.0
+        for p in range(y0, y1):
+            c = c + Y[i * ny + p] * t[p]
+        z[i] -= c
+    dgetrs(&trans, &nw, &one, Sig, &nw, ipiv, z, &nw, &info)
+    for i in range(nw):
+        c = z[i]
+        for p in range(y0, y1):
+            t[p] = t[p] - <real> (Y[i * ny + p] * c)
 
 
 cdef void* _kernel(capsule, str signature) except NULL:
@@ -480,8 +509,8 @@ cdef class Stepper:
     cdef double[:, ::1] Jp, Jb          # per constraint row: 48 plate-element and MAX_BODY body columns
     cdef const long[::1] rel, rbody     # per row: element (−1 none) and body
     cdef double[::1] W, Cc, Y, Sig
-    cdef bint half                      # Y holds U⁻ᵀW (in the band's order) from its row r0 on, not A⁻¹W
-    cdef int r0
+    cdef bint half                      # Y holds Z = U⁻ᵀW, not A⁻¹W: its rows y0 ≤ p < y1 in the factor's
+    cdef Py_ssize_t ny, y0, y1          # order (by halves: their layout), columns ny apart
     cdef int[::1] sipiv
     # the iteration
     cdef double[::1] r, rQ, rM, rD, phi, rhs, saved
@@ -595,10 +624,14 @@ cdef class Stepper:
         self.rhs = np.zeros(self.n + self.nw)
         self.tmp = np.zeros(self.n * max(1, self.nw))      # band-order copies of nw columns at most
         self.single = self.kind == 1 and self.kd > OWN_BAND
-        # By halves (_halves_cholesky) where each is at least 1.5 kd long, and there is no
-        # border (whose rows, at the band's end, would make its Z = U⁻ᵀW fill a whole half)
-        self.halves = ((self.n - self.kd) // 2 if self.single and self.nw == 0 and self.n >= 4 * self.kd
-                       and L.get("band_halves", True) else 0)
+        # By halves (_halves_cholesky) where each is at least 1.5 kd long, and the border's
+        # plate rows (the joints' elements') are all the right half's own (Z = U⁻ᵀW is then
+        # zero in the left half: _half_border)
+        m = (self.n - self.kd) // 2
+        self.halves = (m if self.single and self.n >= 4 * self.kd and L.get("band_halves", True)
+                       and self._border_start() >= m + self.kd else 0)
+        if self.halves and self.nw:
+            self.Y = np.zeros((self.n + self.kd) * self.nw)
         twice = 2 if self.halves else 1
         if self.halves:
             self.fmap = self._halves_positions()
@@ -632,6 +665,15 @@ cdef class Stepper:
         self.rotated = False
         self.have_factor = False
         self.fac_bp = 0.0
+
+    def _border_start(self):
+        """The first place in the band's order of a joint's element's unknowns (n: no joint)."""
+        if not self.njoints:
+            return self.n
+        inv = np.empty(self.n, dtype=np.int_)
+        inv[np.asarray(self.perm)] = np.arange(self.n)
+        dofs = np.asarray(self.red)[np.asarray(self.jel)]
+        return int(inv[dofs[dofs >= 0]].min())
 
     def _halves_positions(self):
         """Each element entry's place in the factor's storage by halves, from its place in S (−1:
@@ -964,9 +1006,15 @@ cdef class Stepper:
                 if ci < 0:
                     continue
                 for j in range(48):
-                    p = self.kmap[e, i, j]
-                    if p >= 0:
-                        self.S[p] += Hq[i * nq + j]
+                    if self.halves:     # into the factor's storage, and the block for _assemble_s
+                        p = self.fmap[e, i, j]
+                        if p >= 0:
+                            self.fac32[p] += <float> Hq[i * nq + j]
+                        self.Ke[e, i, j] += Hq[i * nq + j]
+                    else:
+                        p = self.kmap[e, i, j]
+                        if p >= 0:
+                            self.S[p] += Hq[i * nq + j]
                 for j in range(nbk):
                     self.W[(s - self.n + j) * self.n + ci] += Hq[i * nq + 48 + j]
             for i in range(nbk):
@@ -1263,40 +1311,71 @@ cdef class Stepper:
         cdef char uplo = b'U'
         cdef char trans = b'T'
         cdef char diag = b'N'
-        cdef Py_ssize_t i, j, p
+        cdef Py_ssize_t i, j, p, r0 = n
         cdef double c
-        self.r0 = n
+        if self.halves:                 # (the rows are the right half's: Z is zero in the left one's)
+            self.ny, self.y0, self.y1 = n + kd, self.halves, n     # (the separator's, then the right half's own)
+            for i in range(nw):
+                self._into_halves(&self.W[i * n], &self.tmp32[0])
+                _halves_forward(&self.fac32[0], ldc, self.pad, n, self.halves, kd, &self.tmp32[0], self.nthreads,
+                                False)
+                for p in range(self.ny):
+                    self.Y[i * self.ny + p] = self.tmp32[p] if self.y0 <= p < self.y1 else 0.0
+            self._border_schur()
+            return
         for p in range(n):
             for i in range(nw):
                 if self.W[i * n + self.perm[p]] != 0.0:
-                    self.r0 = p
+                    r0 = p
                     break
-            if self.r0 < n:
+            if r0 < n:
                 break
-        nn = n - self.r0
+        self.ny, self.y0, self.y1 = n, r0, n
+        nn = n - r0
         for i in range(nw):
             for p in range(n):
-                self.Y[i * n + p] = self.W[i * n + self.perm[p]] if p >= self.r0 else 0.0
+                self.Y[i * n + p] = self.W[i * n + self.perm[p]] if p >= r0 else 0.0
         if nn > 0:
             if self.kind == 0:
-                dtrtrs(&uplo, &trans, &diag, &nn, &nw, &self.fac[self.r0 + self.r0 * n], &n, &self.Y[self.r0], &n,
-                       &info)
+                dtrtrs(&uplo, &trans, &diag, &nn, &nw, &self.fac[r0 + r0 * n], &n, &self.Y[r0], &n, &info)
             elif self.single:               # (U's rows and columns from r0 on: a band like U)
                 for i in range(nw):
                     for p in range(nn):
-                        self.tmp32[p] = <float> self.Y[i * n + self.r0 + p]
-                    _forward(&self.fac32[self.pad + kd + self.r0 * ldc], ldc - 1, 0, nn, kd, &self.tmp32[0])
+                        self.tmp32[p] = <float> self.Y[i * n + r0 + p]
+                    _forward(&self.fac32[self.pad + kd + r0 * ldc], ldc - 1, 0, nn, kd, &self.tmp32[0])
                     for p in range(nn):
-                        self.Y[i * n + self.r0 + p] = self.tmp32[p]
+                        self.Y[i * n + r0 + p] = self.tmp32[p]
             else:
                 for i in range(nw):
-                    _forward(&self.fac64[self.pad + kd + self.r0 * ldc], ldc - 1, 0, nn, kd, &self.Y[i * n + self.r0])
+                    _forward(&self.fac64[self.pad + kd + r0 * ldc], ldc - 1, 0, nn, kd, &self.Y[i * n + r0])
+        self._border_schur()
+
+    cdef void _border_schur(self) noexcept nogil:
+        """Σ = C − ZᵀZ over Z's rows y0 ≤ p < y1."""
+        cdef Py_ssize_t i, j, p, nw = self.nw, ny = self.ny
+        cdef double c
         for j in range(nw):
             for i in range(nw):
                 c = 0.0
-                for p in range(self.r0, n):
-                    c = c + self.Y[i * n + p] * self.Y[j * n + p]
+                for p in range(self.y0, self.y1):
+                    c = c + self.Y[i * ny + p] * self.Y[j * ny + p]
                 self.Sig[j * nw + i] = self.Cc[j * nw + i] - c
+
+    cdef void _into_halves(self, const double* x, float* y) noexcept nogil:
+        """x (the unknowns' order) into the halves' layout y (n + kd values; the right half's
+        separator places zero)."""
+        cdef Py_ssize_t i, n = self.n, nl = self.halves + self.kd, nR = self.n - nl
+        for i in range(nl):
+            y[i] = <float> x[self.perm[i]]
+        for i in range(n - self.halves):
+            y[nl + i] = <float> x[self.perm[n - 1 - i]] if i < nR else 0.0
+
+    cdef void _out_of_halves(self, const float* y, double* x) noexcept nogil:
+        cdef Py_ssize_t i, n = self.n, nl = self.halves + self.kd, nR = self.n - nl
+        for i in range(nl):
+            x[self.perm[i]] = y[i]
+        for i in range(nR):
+            x[self.perm[n - 1 - i]] = y[nl + i]
 
     cdef void _triangular(self, double* b, char trans) noexcept nogil:
         """b = U⁻ᵀb (trans 'T') or U⁻¹b ('N') for the plate block's Cholesky factor, b in its order."""
@@ -1330,24 +1409,20 @@ cdef class Stepper:
 
     cdef void _solve_half(self, double* x) noexcept nogil:
         """The bordered system in place through Z = U⁻ᵀW: y = U⁻ᵀf, Σz = g − Zᵀy, x = U⁻¹(y − Zz)."""
-        cdef int n = self.n, nw = self.nw, one = 1, info = 0
-        cdef char trans = b'N'
-        cdef Py_ssize_t i, p
-        cdef double c
+        cdef Py_ssize_t p, n = self.n, kd = self.kd
         cdef double* t = &self.tmp[0]
+        cdef float* y = &self.tmp32[0]
+        if self.halves:
+            self._into_halves(x, y)
+            _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads, True)
+            _border_step(y, &self.Y[0], self.ny, self.y0, self.y1, self.nw, x + n, &self.Sig[0], &self.sipiv[0])
+            _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads)
+            self._out_of_halves(y, x)
+            return
         for p in range(n):
             t[p] = x[self.perm[p]]
         self._triangular(t, b'T')
-        for i in range(nw):
-            c = 0.0
-            for p in range(self.r0, n):
-                c = c + self.Y[i * n + p] * t[p]
-            x[n + i] -= c
-        dgetrs(&trans, &nw, &one, &self.Sig[0], &nw, &self.sipiv[0], x + n, &nw, &info)
-        for i in range(nw):
-            c = x[n + i]
-            for p in range(self.r0, n):
-                t[p] -= self.Y[i * n + p] * c
+        _border_step(t, &self.Y[0], self.ny, self.y0, self.y1, self.nw, x + n, &self.Sig[0], &self.sipiv[0])
         self._triangular(t, b'N')
         for p in range(n):
             x[self.perm[p]] = t[p]
@@ -1376,14 +1451,19 @@ cdef class Stepper:
             else:
                 dgetrs(&trans, &n, &nrhs, &self.fac[0], &n, &self.ipiv[0], b, &n, &info)
             return
+        if self.chol and self.halves:
+            for c in range(nrhs):
+                self._into_halves(b + c * n, &self.tmp32[0])
+                _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
+                                self.nthreads, True)
+                _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
+                                 self.nthreads)
+                self._out_of_halves(&self.tmp32[0], b + c * n)
+            return
         for c in range(nrhs):               # into the band's order, all columns at once
             for i in range(n):
                 self.tmp[c * n + i] = b[c * n + self.perm[i]]
-        if self.chol and self.halves:
-            for c in range(nrhs):
-                _halves_solve(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp[c * n],
-                              &self.tmp32[0], self.nthreads)
-        elif self.chol:
+        if self.chol:
             for c in range(nrhs):
                 self._triangular(&self.tmp[c * n], b'T')
                 self._triangular(&self.tmp[c * n], b'N')

@@ -197,12 +197,14 @@ def test_a_long_wide_band_is_factorised_by_halves_as_well_as_in_one(n1, n2):
         assert 1e-8 < error < 1e-5
 
 
-def test_a_band_by_halves_takes_the_same_steps_as_one_band():
+@pytest.mark.parametrize("body", [False, True])
+def test_a_band_by_halves_takes_the_same_steps_as_one_band(body):
     # By halves, a new matrix goes into the factor's storage when it is made, not when it is
-    # factorised (the stepper then forgets its factor). 40 steps of a falling 16 × 8 plate, four
-    # of them full Newton, by halves and in one band: each step within tol·length of its
-    # solution, and about as many iterations (a factor of another matrix would cost many more).
-    system = plate("quadratic", n1=16, n2=8)
+    # factorised (the stepper then forgets its factor). 40 steps of a falling 16 × 8 plate, with
+    # the tip body or without, four of them full Newton, by halves and in one band: each step
+    # within tol·length of its solution, and about as many iterations (a factor of another
+    # matrix would cost many more).
+    system = mechanism("fixed", n1=16, n2=8) if body else plate("quadratic", n1=16, n2=8)
     runs, iterations = {}, {}
     for halves in (True, False):
         integ = Integrator(system, 2e-3, 0.8)
@@ -220,12 +222,35 @@ def test_a_band_by_halves_takes_the_same_steps_as_one_band():
     assert abs(iterations[True] - iterations[False]) <= 0.05 * iterations[False]
 
 
-def test_only_a_band_without_a_border_and_long_enough_goes_by_halves():
-    # A body's border rows are at the band's end: by halves, its Z = U⁻ᵀW would fill a half.
+@pytest.mark.parametrize("joint", ["fixed", "revolute"])
+def test_a_band_by_halves_solves_a_body_s_border(joint):
+    # The tip body's border rows are the right half's own: its Z = U⁻ᵀW is swept over the right
+    # half and the separator, and the joint's Hessian goes into the factor's storage with the
+    # element blocks. Against a dense double solve: single precision's round-off (1.3e-7 to
+    # 4.4e-7 measured); a misplaced Z is of the order of x. With the falling plate's multipliers
+    # a million times larger, so that the joint's Hessian shows: without it in the factor,
+    # 1.6e-4 (revolute), with it 2.2e-7; the fixed joint's then makes the plate block
+    # indefinite, and LU in double solves it from the blocks and the Hessian (4e-11).
+    system = mechanism(joint, n1=16, n2=8)
+    layout = system.step_layout(storage="banded")
+    st = Stepper(layout)
+    assert st.halves > 0 and st.nw > 0
+    (q, v, acc, lam), bp, gp = falling(system)
+    for scale in (1.0, 1e6):
+        error, least = newton_solve_error(system, st, layout, (q, v, acc, scale * lam), bp, gp)
+        assert (1e-8 < error < 1e-5) if least > 0 else (scale > 1 and error < 1e-9)
+
+
+def test_only_a_band_long_enough_whose_border_is_at_its_end_goes_by_halves():
+    # A body near the clamp: its rows at the band's start would make Z = U⁻ᵀW fill both halves.
     # A band shorter than 4kd keeps one factor (a 4 × 6 plate: n = 336, kd = 107).
-    assert Stepper(mechanism("fixed", n1=16, n2=8).step_layout(storage="banded")).halves == 0
+    p = plate("quadratic", n1=16, n2=8)
+    near = RigidBody(0.26, (82.1e-6, 72.9e-6, 149e-6), (0.05, 0.1, 0.0187), (0.05, 0.1), "fixed",
+                     (0.0, 0.0, 0.0187))
+    assert Stepper(Mechanism(p, [near]).step_layout(storage="banded")).halves == 0
     assert Stepper(plate(n1=4, n2=6).step_layout(storage="banded")).halves == 0
     assert Stepper(plate(n1=16, n2=8).step_layout(storage="banded")).halves > 0
+    assert Stepper(mechanism("fixed", n1=16, n2=8).step_layout(storage="banded")).halves > 0
 
 
 def test_the_compiled_step_keeps_a_symmetric_band_further_than_the_python_solvers(monkeypatch):
