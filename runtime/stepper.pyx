@@ -278,32 +278,44 @@ cdef enum:
     SOLVE_BLOCK = 4
 
 
-cdef void _forward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssize_t kd, real* x) noexcept nogil:
-    """x = U⁻ᵀ x, over the columns j0 ≤ j < j1 (the rows above j0 already solved)."""
-    cdef Py_ssize_t i, j, i0, l
-    cdef const real* col
+cdef inline real _solved(const real* col, const real* x, Py_ssize_t i0, Py_ssize_t j) noexcept nogil:
+    """(x[j] − Σ_{i0 ≤ i < j} col[i]·x[i]) / col[j]: a forward substitution's column."""
+    cdef Py_ssize_t i, l
     cdef real acc[16]
     cdef real s
-    for j in range(j0, j1):
-        col = &U[j * ld]
-        i0 = max(j - kd, 0)
+    for l in range(16):
+        acc[l] = 0.0
+    i = i0
+    while i + 16 <= j:
         for l in range(16):
-            acc[l] = 0.0
-        i = i0
-        while i + 16 <= j:
-            for l in range(16):
-                acc[l] = acc[l] + col[i + l] * x[i + l]
-            i = i + 16
-        l = 0
-        while i < j:                    # (the rest into the partial sums too)
-            acc[l] = acc[l] + col[i] * x[i]
-            i = i + 1
-            l = l + 1
-        # summed as a tree: a running sum of the sixteen would be a chain of dependent
-        # additions, longer than the column's own arithmetic
-        s = ((((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])))
-             + (((acc[8] + acc[9]) + (acc[10] + acc[11])) + ((acc[12] + acc[13]) + (acc[14] + acc[15]))))
-        x[j] = (x[j] - s) / col[j]
+            acc[l] = acc[l] + col[i + l] * x[i + l]
+        i = i + 16
+    l = 0
+    while i < j:                        # (the rest into the partial sums too)
+        acc[l] = acc[l] + col[i] * x[i]
+        i = i + 1
+        l = l + 1
+    # summed as a tree: a running sum of the sixteen would be a chain of dependent
+    # additions, longer than the column's own arithmetic
+    s = ((((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])))
+         + (((acc[8] + acc[9]) + (acc[10] + acc[11])) + ((acc[12] + acc[13]) + (acc[14] + acc[15]))))
+    return (x[j] - s) / col[j]
+
+
+cdef void _forward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssize_t kd, real* x) noexcept nogil:
+    """x = U⁻ᵀ x, over the columns j0 ≤ j < j1 (the rows above j0 already solved)."""
+    cdef Py_ssize_t j
+    for j in range(j0, j1):
+        x[j] = _solved(&U[j * ld], x, max(j - kd, 0), j)
+
+
+cdef void _forward_many(const real* U, int ld, Py_ssize_t j1, Py_ssize_t kd, real* x, Py_ssize_t ldx,
+                        Py_ssize_t nrhs) noexcept nogil:
+    """x = U⁻ᵀ x for nrhs columns of x (ldx apart) at once: each column of U is read once."""
+    cdef Py_ssize_t j, r
+    for j in range(j1):
+        for r in range(nrhs):
+            x[r * ldx + j] = _solved(&U[j * ld], &x[r * ldx], max(j - kd, 0), j)
 
 
 cdef void _backward(const real* U, int ld, Py_ssize_t j0, Py_ssize_t j1, Py_ssize_t kd, real* x) noexcept nogil:
@@ -391,20 +403,18 @@ cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m
 
 
 cdef void _halves_forward(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
-                          int threads, bint left) noexcept nogil:
+                          int threads) noexcept nogil:
     """x = U⁻ᵀx in the halves' layout: the left half's m + kd values, then the right half's
-    n − m, whose last kd (the separator's places) must be zero. Without `left`, the left
-    half's first m values are zero and stay so (a border's columns)."""
+    n − m, whose last kd (the separator's places) must be zero."""
     cdef Py_ssize_t nl = m + kd, nr = n - m, i
     cdef int ld = ldc - 1, part
     cdef const float* Ul = &F[pad + kd]
     cdef const float* Ur = &F[nl * ldc + pad + kd]
     cdef float* xl = x
     cdef float* xr = &x[nl]
-    for part in prange(2, num_threads=min(threads, 2) if left else 1, schedule="static"):
+    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
         if part == 0:
-            if left:
-                _forward(Ul, ld, 0, m, kd, xl)
+            _forward(Ul, ld, 0, m, kd, xl)
         else:
             _forward(Ur, ld, 0, nr, kd, xr)     # (the separator's places: −W_rᵀy_r)
     for i in range(kd):
@@ -643,8 +653,7 @@ cdef class Stepper:
         self.fac32 = np.zeros((self.n + (self.kd if self.halves else 0)) * self.ldc if self.single else 1,
                               dtype=np.float32)
         self.fac64 = np.zeros(self.n * self.ldc if self.kind == 1 and not self.single else 1)
-        self.tmp32 = np.zeros(max(self.n * max(1, self.nw), self.n + self.kd) if self.single else 1,
-                              dtype=np.float32)
+        self.tmp32 = np.zeros((self.n + self.kd) * max(1, self.nw) if self.single else 1, dtype=np.float32)
         band = self.kind == 1
         self.block_scratch = np.zeros(twice * 2 * BLOCK * BLOCK if band else 1)
         self.inv32 = np.zeros(twice * BLOCK * BLOCK if self.single else 1, dtype=np.float32)
@@ -1314,14 +1323,7 @@ cdef class Stepper:
         cdef Py_ssize_t i, j, p, r0 = n
         cdef double c
         if self.halves:                 # (the rows are the right half's: Z is zero in the left one's)
-            self.ny, self.y0, self.y1 = n + kd, self.halves, n     # (the separator's, then the right half's own)
-            for i in range(nw):
-                self._into_halves(&self.W[i * n], &self.tmp32[0])
-                _halves_forward(&self.fac32[0], ldc, self.pad, n, self.halves, kd, &self.tmp32[0], self.nthreads,
-                                False)
-                for p in range(self.ny):
-                    self.Y[i * self.ny + p] = self.tmp32[p] if self.y0 <= p < self.y1 else 0.0
-            self._border_schur()
+            self._halves_border()
             return
         for p in range(n):
             for i in range(nw):
@@ -1348,6 +1350,28 @@ cdef class Stepper:
             else:
                 for i in range(nw):
                     _forward(&self.fac64[self.pad + kd + r0 * ldc], ldc - 1, 0, nn, kd, &self.Y[i * n + r0])
+        self._border_schur()
+
+    cdef void _halves_border(self) noexcept nogil:
+        """_half_border by halves: Z = U⁻ᵀW over the right half, its columns in two groups on
+        two threads (each group's sweep reads the half's factor once), then the separator's."""
+        cdef Py_ssize_t i, j, p, part, n = self.n, kd = self.kd, m = self.halves, nl = m + kd, nr = n - m
+        cdef Py_ssize_t ny = n + kd, nw = self.nw, half = (nw + 1) // 2
+        cdef float* x
+        cdef const float* Ur = &self.fac32[nl * self.ldc + self.pad + kd]
+        self.ny, self.y0, self.y1 = ny, m, n        # (the separator's rows, then the right half's own)
+        for i in range(nw):
+            self._into_halves(&self.W[i * n], &self.tmp32[i * ny])
+        for part in prange(2, num_threads=min(self.nthreads, 2), schedule="static"):
+            _forward_many(Ur, self.ldc - 1, nr, kd, &self.tmp32[part * half * ny + nl], ny,
+                          (nw - half) if part else half)
+        for i in range(nw):
+            x = &self.tmp32[i * ny]
+            for j in range(kd):
+                x[m + j] += x[nl + nr - 1 - j]
+            _forward(&self.fac32[self.pad + kd], self.ldc - 1, m, nl, kd, x)
+            for p in range(ny):
+                self.Y[i * ny + p] = x[p] if m <= p < n else 0.0
         self._border_schur()
 
     cdef void _border_schur(self) noexcept nogil:
@@ -1414,7 +1438,7 @@ cdef class Stepper:
         cdef float* y = &self.tmp32[0]
         if self.halves:
             self._into_halves(x, y)
-            _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads, True)
+            _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads)
             _border_step(y, &self.Y[0], self.ny, self.y0, self.y1, self.nw, x + n, &self.Sig[0], &self.sipiv[0])
             _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads)
             self._out_of_halves(y, x)
@@ -1455,7 +1479,7 @@ cdef class Stepper:
             for c in range(nrhs):
                 self._into_halves(b + c * n, &self.tmp32[0])
                 _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
-                                self.nthreads, True)
+                                self.nthreads)
                 _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
                                  self.nthreads)
                 self._out_of_halves(&self.tmp32[0], b + c * n)
