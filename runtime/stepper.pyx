@@ -402,43 +402,35 @@ cdef int _halves_cholesky(float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m
     return _band_cholesky(Ul, ld, nl, kd, block, X, inv, work, threads, m, nl)
 
 
-cdef void _halves_forward(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
-                          int threads) noexcept nogil:
-    """x = U⁻ᵀx in the halves' layout: the left half's m + kd values, then the right half's
-    n − m, whose last kd (the separator's places) must be zero."""
+cdef void _halves_sweep(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
+                        int threads, bint back) noexcept nogil:
+    """x = U⁻ᵀx, or with `back` U⁻¹x, in the halves' layout: the left half's m + kd values, then
+    the right half's n − m, whose last kd (the separator's places) must be zero going forward
+    (they take −W_rᵀy_r) and may hold anything going back."""
     cdef Py_ssize_t nl = m + kd, nr = n - m, i
     cdef int ld = ldc - 1, part
     cdef const float* Ul = &F[pad + kd]
     cdef const float* Ur = &F[nl * ldc + pad + kd]
     cdef float* xl = x
     cdef float* xr = &x[nl]
+    if back:
+        _backward(Ul, ld, m, nl, kd, xl)
+        for i in range(kd):
+            xr[nr - 1 - i] = xl[m + i]
     for part in prange(2, num_threads=min(threads, 2), schedule="static"):
         if part == 0:
-            _forward(Ul, ld, 0, m, kd, xl)
-        else:
-            _forward(Ur, ld, 0, nr, kd, xr)     # (the separator's places: −W_rᵀy_r)
-    for i in range(kd):
-        xl[m + i] += xr[nr - 1 - i]
-    _forward(Ul, ld, m, nl, kd, xl)
-
-
-cdef void _halves_backward(const float* F, int ldc, int pad, Py_ssize_t n, Py_ssize_t m, Py_ssize_t kd, float* x,
-                           int threads) noexcept nogil:
-    """x = U⁻¹x in the halves' layout (the right half's separator places: anything)."""
-    cdef Py_ssize_t nl = m + kd, nr = n - m, i
-    cdef int ld = ldc - 1, part
-    cdef const float* Ul = &F[pad + kd]
-    cdef const float* Ur = &F[nl * ldc + pad + kd]
-    cdef float* xl = x
-    cdef float* xr = &x[nl]
-    _backward(Ul, ld, m, nl, kd, xl)
-    for i in range(kd):
-        xr[nr - 1 - i] = xl[m + i]
-    for part in prange(2, num_threads=min(threads, 2), schedule="static"):
-        if part == 0:
-            _backward(Ul, ld, 0, m, kd, xl)
-        else:
+            if back:
+                _backward(Ul, ld, 0, m, kd, xl)
+            else:
+                _forward(Ul, ld, 0, m, kd, xl)
+        elif back:
             _backward(Ur, ld, 0, nr, kd, xr)
+        else:
+            _forward(Ur, ld, 0, nr, kd, xr)
+    if not back:
+        for i in range(kd):
+            xl[m + i] += xr[nr - 1 - i]
+        _forward(Ul, ld, m, nl, kd, xl)
 
 
 cdef void _border_step(real* t, const double* Y, Py_ssize_t ny, Py_ssize_t y0, Py_ssize_t y1, int nw, double* z,
@@ -1438,9 +1430,9 @@ cdef class Stepper:
         cdef float* y = &self.tmp32[0]
         if self.halves:
             self._into_halves(x, y)
-            _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads)
+            _halves_sweep(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads, False)
             _border_step(y, &self.Y[0], self.ny, self.y0, self.y1, self.nw, x + n, &self.Sig[0], &self.sipiv[0])
-            _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads)
+            _halves_sweep(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, y, self.nthreads, True)
             self._out_of_halves(y, x)
             return
         for p in range(n):
@@ -1456,7 +1448,7 @@ cdef class Stepper:
         cdef int n = self.n, info = 0, kd = self.kd, ldab = self.ldab, one_ = 1
         cdef char uplo = b'U'
         cdef char trans = b'N'
-        cdef Py_ssize_t i, c
+        cdef Py_ssize_t i, c, back
         cdef double[::1] col
         if self.kind == 2:
             with gil:
@@ -1478,10 +1470,9 @@ cdef class Stepper:
         if self.chol and self.halves:
             for c in range(nrhs):
                 self._into_halves(b + c * n, &self.tmp32[0])
-                _halves_forward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
-                                self.nthreads)
-                _halves_backward(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
-                                 self.nthreads)
+                for back in range(2):
+                    _halves_sweep(&self.fac32[0], self.ldc, self.pad, n, self.halves, kd, &self.tmp32[0],
+                                  self.nthreads, back)
                 self._out_of_halves(&self.tmp32[0], b + c * n)
             return
         for c in range(nrhs):               # into the band's order, all columns at once
